@@ -1,0 +1,5 @@
+import sys
+
+from mjsync.cli import main
+
+sys.exit(main())

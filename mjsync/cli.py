@@ -1,0 +1,147 @@
+"""The `mjsync` command: run | check | validate | view.
+
+Exit codes: 0 success, 1 a check failed or the simulation diverged, 2 bad input (one line on
+stderr naming the file, the key path and the reason; no traceback).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+from mjsync import __version__
+from mjsync.job import RunReport, run
+from mjsync.paths import resolve_scenario
+from mjsync.scenario import Loaded, ScenarioError, load
+
+EXIT_OK, EXIT_FAIL, EXIT_BAD_INPUT = 0, 1, 2
+
+
+def _fmt(v: object) -> str:
+    if isinstance(v, list):
+        return "[" + ", ".join(_fmt(x) for x in v) + "]"
+    if isinstance(v, float):
+        return "nan" if math.isnan(v) else f"{v:.4g}"
+    return str(v)
+
+
+def _load_all(paths: list[str], seed: int | None) -> list[Loaded]:
+    return [load(resolve_scenario(p), seed=seed) for p in paths]
+
+
+def print_report(rep: RunReport) -> None:
+    L, r = rep.loaded, rep.result
+    ts = L.spec.time
+    print(
+        f"{L.spec.name}: {len(r.agents)} x {L.plant.kind}, {ts.duration:g} s, "
+        f"dt {ts.dt * 1e3:g} ms, control every {ts.control_every}, "
+        f"controller {L.spec.controller.type}"
+    )
+    print(f"  {'metric':<22} {'value':>22}   window [s]")
+    for name, value in rep.values.items():
+        w = L.windows[name]
+        print(f"  {name:<22} {_fmt(value):>22}   [{w[0]:g}, {w[1]:g}]")
+    if r.divergence is not None:
+        print(f"  DIVERGED: {r.divergence}")
+    for c in rep.checks:
+        print(f"  {'PASS' if c.passed else 'FAIL'} {c.name} = {_fmt(c.value)} (bound {c.bound})")
+    sim = r.steps * ts.dt
+    rate = sim / r.loop_time_s if r.loop_time_s > 0 else math.inf
+    print(f"  loop {r.loop_time_s:.2f} s for {sim:g} s simulated ({rate:.1f}x real time)")
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    (loaded,) = _load_all([args.scenario], args.seed)
+    out = Path(args.out) if args.out else Path("runs") / loaded.spec.name
+    rep = run(loaded, out, record=not args.no_record)
+    print_report(rep)
+    print("  wrote " + ", ".join(str(f) for f in rep.files))
+    return EXIT_OK if rep.passed else EXIT_FAIL
+
+
+def cmd_check(args: argparse.Namespace) -> int:
+    loaded_all = _load_all(args.scenarios, args.seed)
+    failed = []
+    for loaded in loaded_all:
+        out = Path(args.out) / loaded.spec.name if args.out else None
+        rep = run(loaded, out, record=False)
+        print_report(rep)
+        if not loaded.spec.checks:
+            print(f"  note: {loaded.file} has no checks")
+        if rep.result.divergence is not None:
+            failed.append(f"{loaded.file}: {rep.result.divergence}")
+        failed += [
+            f"{loaded.file}: check {c.name} = {_fmt(c.value)} violates {c.bound}"
+            for c in rep.checks
+            if not c.passed
+        ]
+    for line in failed:
+        print(f"FAILED {line}", file=sys.stderr)
+    return EXIT_FAIL if failed else EXIT_OK
+
+
+def cmd_validate(args: argparse.Namespace) -> int:
+    for loaded in _load_all(args.scenarios, None):
+        s = loaded.spec
+        print(
+            f"{loaded.file}: ok ({s.name}: {len(s.agents)} x {s.plant.kind}, "
+            f"controller {s.controller.type}, {len(s.checks)} checks)"
+        )
+    return EXIT_OK
+
+
+def cmd_view(args: argparse.Namespace) -> int:
+    rrd = Path(args.recording)
+    if not rrd.is_file():
+        raise ScenarioError(rrd, "", "no such recording file")
+    cmd = [sys.executable, "-m", "rerun", str(rrd)]
+    if args.web:
+        cmd.insert(3, "--web-viewer")
+    return subprocess.call(cmd)
+
+
+def parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="mjsync", description="MuJoCo benchmark for decentralized control (Klotz 2015)."
+    )
+    p.add_argument("--version", action="version", version=f"mjsync {__version__}")
+    sub = p.add_subparsers(dest="command", required=True)
+    r = sub.add_parser(
+        "run", help="run a scenario, write metrics.json, trajectory.npz, recording.rrd"
+    )
+    r.add_argument("scenario", help="scenario YAML, or the name of a packaged scenario")
+    r.add_argument("--out", help="output folder (default runs/<name>)")
+    r.add_argument("--seed", type=int, help="override the scenario's seed")
+    r.add_argument("--no-record", action="store_true", help="skip the Rerun recording")
+    r.set_defaults(fn=cmd_run)
+    c = sub.add_parser("check", help="run scenarios and evaluate their checks (exit 1 on failure)")
+    c.add_argument("scenarios", nargs="+")
+    c.add_argument("--seed", type=int)
+    c.add_argument("--out", help="also write outputs under OUT/<name>")
+    c.set_defaults(fn=cmd_check)
+    v = sub.add_parser("validate", help="validate scenario files without running them")
+    v.add_argument("scenarios", nargs="+")
+    v.set_defaults(fn=cmd_validate)
+    w = sub.add_parser("view", help="open a recording in the Rerun viewer")
+    w.add_argument("recording")
+    w.add_argument("--web", action="store_true", help="serve the web viewer instead")
+    w.set_defaults(fn=cmd_view)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    try:
+        return int(args.fn(args))
+    except ScenarioError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,76 @@
+"""Leader trajectories.
+
+The leaders of the seed are virtual leaders: Chapter 2 (Sec. 2.4) drives the network with
+q_L(t) = [2 sin 2t, cos 3t]. A scenario gives such a leader as one expression in t per
+generalized coordinate (see :mod:`mjsync.expr`), e.g. ``["2*sin(2*t)", "cos(3*t)"]``. The
+seed's Assumption 2.4 needs q_L in C^2 with bounded derivatives, and the controllers use
+q_L, q_L' and q_L'' (the leader broadcasts {"q", "qd", "qdd"}), so the derivatives are exact
+symbolic ones, built once when the trajectory is made, never finite differences.
+(``abs`` is accepted by the expression language but is not C^2 where its argument crosses
+zero; its second derivative is taken as 0 there.)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+from mjsync.expr import VectorExpr
+
+__all__ = ["ExprTrajectory", "LeaderState", "LeaderTrajectory"]
+
+
+@dataclass(frozen=True, slots=True)
+class LeaderState:
+    """A leader's q_L, q_L' and q_L'' at one instant, each of shape (m,)."""
+
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+
+
+@runtime_checkable
+class LeaderTrajectory(Protocol):
+    """What a leader trajectory offers: its dimension, its state at t, vectorized samples."""
+
+    @property
+    def dim(self) -> int: ...
+
+    def state(self, t: float) -> LeaderState: ...
+
+    def sample(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]: ...
+
+
+class ExprTrajectory:
+    """A virtual leader q_L(t) given by one expression in t per coordinate."""
+
+    __slots__ = ("_d1", "_d2", "_value", "expr")
+
+    def __init__(self, expr: VectorExpr) -> None:
+        self.expr = expr
+        self._value = expr.value
+        self._d1 = expr.d1
+        self._d2 = expr.d2
+
+    @classmethod
+    def from_strings(cls, texts: Sequence[str | float | int]) -> ExprTrajectory:
+        """Build from expression texts (or numbers); see :meth:`VectorExpr.from_strings`."""
+        return cls(VectorExpr.from_strings(texts))
+
+    @property
+    def dim(self) -> int:
+        return self.expr.dim
+
+    def state(self, t: float) -> LeaderState:
+        """(q_L, q_L', q_L'') at time t (s)."""
+        return LeaderState(self._value(t), self._d1(t), self._d2(t))
+
+    def sample(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(q, qd, qdd) at every element of the 1-D array t, each of shape (len(t), dim)."""
+        return self.expr.sample(t)
+
+    def __repr__(self) -> str:
+        return f"ExprTrajectory({list(self.expr.texts)!r})"

@@ -1,0 +1,90 @@
+"""Files a run writes: trajectory.npz (bit-identical for the same seed), metrics.json,
+recording.rrd."""
+
+from __future__ import annotations
+
+import io
+import json
+import math
+import zipfile
+from pathlib import Path
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from mjsync.runner import Result, Runner
+
+_EPOCH = (1980, 1, 1, 0, 0, 0)
+
+
+def write_npz(path: Path, arrays: dict[str, np.ndarray]) -> None:
+    """Like np.savez, but with fixed zip timestamps so that equal arrays give equal bytes."""
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    with zipfile.ZipFile(tmp, "w", compression=zipfile.ZIP_STORED) as zf:
+        for key in sorted(arrays):
+            buf = io.BytesIO()
+            np.lib.format.write_array(buf, np.asarray(arrays[key]), allow_pickle=False)
+            info = zipfile.ZipInfo(f"{key}.npy", date_time=_EPOCH)
+            info.external_attr = 0o644 << 16
+            zf.writestr(info, buf.getvalue())
+    tmp.replace(path)
+
+
+def _clean(x: Any) -> Any:
+    """JSON-safe: NaN/inf -> null, numpy scalars -> Python."""
+    if isinstance(x, dict):
+        return {k: _clean(v) for k, v in x.items()}
+    if isinstance(x, list | tuple):
+        return [_clean(v) for v in x]
+    if isinstance(x, np.generic):
+        x = x.item()
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    return x
+
+
+def write_json(path: Path, data: dict[str, Any]) -> None:
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    tmp.write_text(json.dumps(_clean(data), indent=2) + "\n")
+    tmp.replace(path)
+
+
+def write_recording(path: Path, runner: Runner, result: Result) -> None:
+    """Rerun recording of the run: poses of every body, the leaders' ghosts, the network, and
+    time series of tracking errors and efforts (see mjsync.record)."""
+    from mjsync import record
+    from mjsync.world import ghost_model
+
+    world, graph = runner.world, runner.loaded.graph
+    fr = result.frames
+    assert fr is not None
+    ghosts = []
+    for k, name in enumerate(result.leaders):
+        gm, qadr = ghost_model(world.plant, world.ghost_bases[k])
+        gd = mujoco.MjData(gm)
+        xpos = np.zeros((len(fr.t), gm.nbody, 3))
+        xquat = np.zeros((len(fr.t), gm.nbody, 4))
+        for f in range(len(fr.t)):
+            gd.qpos[qadr] = fr.q_leaders[f, k]
+            mujoco.mj_kinematics(gm, gd)
+            xpos[f], xquat[f] = gd.xpos, gd.xquat
+        ghosts.append(record.GhostTrack(name=name, model=gm, xpos=xpos, xquat=xquat))
+    rec_in = record.RecordingInput(
+        name=result.name,
+        model=world.model,
+        frame_t=fr.t,
+        xpos=fr.xpos,
+        xquat=fr.xquat,
+        agents=[
+            record.AgentTrack(name=s.name, body_ids=s.body_ids, base=s.base) for s in world.agents
+        ],
+        ghosts=ghosts,
+        edges=graph.follower_edges(),
+        pins=graph.pin_edges(),
+        t=result.t,
+        coord_names=result.coords,
+        error=result.error,
+        effort=result.u,
+    )
+    record.write_recording(path, rec_in)

@@ -1,0 +1,44 @@
+"""Where the packaged MJCF models and scenario files live.
+
+`models/` and `scenarios/` sit at the repository's top level. A wheel carries them as
+`mjsync/_data/{models,scenarios}` (hatch force-include, see pyproject.toml); an editable install or
+a source checkout finds them one level above the package. Either way `mjsync run` works from any
+directory.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+_PKG = Path(__file__).resolve().parent
+
+
+def _data_dir(name: str) -> Path:
+    for candidate in (_PKG / "_data" / name, _PKG.parent / name):
+        if candidate.is_dir():
+            return candidate
+    raise FileNotFoundError(f"mjsync data folder '{name}' not found beside {_PKG}")
+
+
+def models_dir() -> Path:
+    return _data_dir("models")
+
+
+def scenarios_dir() -> Path:
+    return _data_dir("scenarios")
+
+
+def model_path(filename: str) -> Path:
+    return models_dir() / filename
+
+
+def resolve_scenario(arg: str | Path) -> Path:
+    """A scenario given as a path, or as the name of a packaged scenario (`ch2_sync_rise`)."""
+    p = Path(arg)
+    if p.exists():
+        return p
+    stem = p.name[:-5] if p.name.endswith(".yaml") else p.name
+    packaged = scenarios_dir() / f"{stem}.yaml"
+    if packaged.exists():
+        return packaged
+    return p  # let the loader report the missing file with its name

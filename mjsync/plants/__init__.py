@@ -1,0 +1,25 @@
+"""Plant kinds: one module per kind, each building the MJCF of one agent.
+
+A plant declares its generalized coordinates (the seed's q), the MuJoCo joint and actuator that
+realize each coordinate, a strict parameter model, and how to build one agent's `MjSpec` from
+its parameters. The world composes many agents into one model (see `mjsync.world`).
+"""
+
+from __future__ import annotations
+
+from mjsync.plants.base import Plant
+from mjsync.plants.two_link_arm import TwoLinkArm
+
+PLANTS: dict[str, Plant] = {p.kind: p for p in (TwoLinkArm(),)}
+
+
+def get_plant(kind: str) -> Plant:
+    try:
+        return PLANTS[kind]
+    except KeyError:
+        raise KeyError(
+            f"unknown plant kind '{kind}' (known: {', '.join(sorted(PLANTS))})"
+        ) from None
+
+
+__all__ = ["PLANTS", "Plant", "get_plant"]

@@ -1,0 +1,424 @@
+"""Scenario files: a strict, versioned schema and its loader.
+
+A scenario is YAML validated by pydantic models with `extra="forbid"` (a typo is an error, not a
+silent default). After the structural check, `load` resolves names and expressions against the
+plant, controller and graph, so every error names the file, the key path and the reason:
+
+    scenarios/x.yaml: network.edges[2]: unknown follower 'f9' (followers: f1, f2, f3, f4)
+
+The schema is documented in docs/scenario.md; `SCHEMA_VERSION` is bumped on breaking changes.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+
+from mjsync.controllers import CONTROLLERS, Gains
+from mjsync.expr import ExprError, VectorExpr
+from mjsync.graph import Graph, GraphError
+from mjsync.leaders import ExprTrajectory
+from mjsync.plants import PLANTS, Plant
+from mjsync.plants.base import PlantParams
+
+SCHEMA_VERSION = 1
+NAME_PATTERN = r"^[A-Za-z][A-Za-z0-9_]*$"
+METRIC_NAMES = ("J", "max_u_norm", "max_abs_u", "final_tracking_error")
+MetricName = Literal["J", "max_u_norm", "max_abs_u", "final_tracking_error"]
+
+
+class ScenarioError(Exception):
+    """Bad input: `str(err)` is one line `file: key.path: reason`."""
+
+    def __init__(self, file: str | Path, path: str, reason: str) -> None:
+        self.file, self.path, self.reason = str(file), path, reason
+        where = f"{self.file}: {path}: " if path else f"{self.file}: "
+        super().__init__(where + reason)
+
+
+class Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+Expr = str | float | int
+
+
+class TimeSpec(Strict):
+    duration: float = Field(gt=0, description="s")
+    dt: float = Field(0.001, gt=0, le=0.1, description="physics step, s")
+    control_every: int = Field(1, ge=1, description="physics steps per control step (ZOH)")
+    integrator: Literal["Euler", "implicitfast", "implicit", "RK4"] = "Euler"
+
+
+class PlantSpec(Strict):
+    kind: str
+
+    @field_validator("kind")
+    @classmethod
+    def _known(cls, v: str) -> str:
+        if v not in PLANTS:
+            raise ValueError(f"unknown plant kind '{v}' (known: {', '.join(sorted(PLANTS))})")
+        return v
+
+
+class AgentSpec(Strict):
+    name: str = Field(pattern=NAME_PATTERN)
+    params: dict[str, Any] = Field(default_factory=dict)
+    q0: list[float] | None = None
+    qd0: list[float] | None = None
+
+
+class TrajectorySpec(Strict):
+    expr: list[Expr] = Field(min_length=1, description="one expression in t per coordinate")
+
+
+class LeaderSpec(Strict):
+    name: str = Field(pattern=NAME_PATTERN)
+    trajectory: TrajectorySpec
+
+
+class WeightsSpec(Strict):
+    a: float = Field(1.0, gt=0, description="a_ij of edges listed without a weight")
+
+
+class NetworkSpec(Strict):
+    edges: list[tuple[str, str] | tuple[str, str, float]] = Field(default_factory=list)
+    directed: bool = Field(False, description="if true, [j, i] means i hears j only")
+    pins: dict[str, dict[str, float]] = Field(default_factory=dict, description="{i: {l: b_il}}")
+    weights: WeightsSpec = Field(default_factory=WeightsSpec)
+
+
+class DisturbanceSpec(Strict):
+    type: Literal["expr"] = "expr"
+    expr: list[Expr] = Field(min_length=1, description="d_i(t), enters M q'' + ... + d = u")
+
+
+class ChannelSpec(Strict):
+    model: Literal["ideal"] = "ideal"
+
+
+class CommsSpec(Strict):
+    default: ChannelSpec = Field(default_factory=ChannelSpec)
+
+
+class ControllerSpec(Strict):
+    type: str
+    gains: dict[str, Any] = Field(default_factory=dict)
+    per_agent: dict[str, dict[str, Any]] = Field(default_factory=dict)
+
+
+class WindowSpec(Strict):
+    window: tuple[float, float] | None = None
+
+
+class MetricsSpec(Strict):
+    """Windows [t1, t2] (s) of the reported metrics; defaults in `default_windows`."""
+
+    J: WindowSpec = Field(default_factory=WindowSpec)
+    max_u_norm: WindowSpec = Field(default_factory=WindowSpec)
+    max_abs_u: WindowSpec = Field(default_factory=WindowSpec)
+    final_tracking_error: WindowSpec = Field(default_factory=WindowSpec)
+
+
+class CheckSpec(Strict):
+    metric: MetricName
+    max: float | list[float] | None = None
+    min: float | list[float] | None = None
+
+
+class RecordSpec(Strict):
+    rate_hz: float = Field(50.0, gt=0, description="pose frames per second in the recording")
+
+
+class DivergenceSpec(Strict):
+    max_abs_state: float = Field(1e4, gt=0, description="bound on |qpos|, |qvel| of any agent")
+
+
+class Scenario(Strict):
+    schema_version: Literal[1]
+    name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+    description: str = ""
+    seed: int = 0
+    time: TimeSpec
+    plant: PlantSpec
+    agents: list[AgentSpec] = Field(min_length=1)
+    leaders: list[LeaderSpec] = Field(min_length=1)
+    network: NetworkSpec
+    disturbance: dict[str, DisturbanceSpec] = Field(default_factory=dict)
+    comms: CommsSpec = Field(default_factory=CommsSpec)
+    controller: ControllerSpec
+    metrics: MetricsSpec = Field(default_factory=MetricsSpec)
+    checks: list[CheckSpec] = Field(default_factory=list)
+    record: RecordSpec = Field(default_factory=RecordSpec)
+    divergence: DivergenceSpec = Field(default_factory=DivergenceSpec)
+
+
+@dataclass(frozen=True)
+class Loaded:
+    """A validated scenario with every name and expression resolved."""
+
+    spec: Scenario
+    file: Path
+    plant: Plant
+    params: dict[str, PlantParams]
+    q0: dict[str, np.ndarray]
+    qd0: dict[str, np.ndarray]
+    leaders: dict[str, ExprTrajectory]
+    disturbances: dict[str, VectorExpr]
+    graph: Graph
+    gains: dict[str, Gains]
+    windows: dict[str, tuple[float, float]]
+
+    @property
+    def followers(self) -> tuple[str, ...]:
+        return self.graph.followers
+
+
+# ---------------------------------------------------------------- YAML with duplicate-key check
+class _StrictLoader(yaml.SafeLoader):
+    pass
+
+
+def _mapping_no_duplicates(loader: yaml.SafeLoader, node: yaml.MappingNode) -> dict:
+    seen: dict[Any, Any] = {}
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node)
+        if key in seen:
+            m = key_node.start_mark
+            raise yaml.constructor.ConstructorError(
+                None, None, f"duplicate key '{key}' (line {m.line + 1}, column {m.column + 1})", m
+            )
+        seen[key] = True
+    return loader.construct_mapping(node)
+
+
+_StrictLoader.add_constructor(
+    yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _mapping_no_duplicates
+)
+
+
+def read_yaml(path: Path) -> Any:
+    try:
+        text = path.read_text()
+    except OSError as e:
+        raise ScenarioError(path, "", f"cannot read file: {e.strerror or e}") from None
+    try:
+        return yaml.load(text, Loader=_StrictLoader)
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None)
+        where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark else ""
+        problem = getattr(e, "problem", None) or str(e)
+        raise ScenarioError(
+            path, "", f"invalid YAML: {where}{problem}".replace("\n", " ")
+        ) from None
+
+
+def key_path(loc: tuple[Any, ...]) -> str:
+    out = ""
+    for part in loc:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        else:
+            out += ("." if out else "") + str(part)
+    return out
+
+
+def _first_error(file: Path, err: ValidationError, prefix: str = "") -> ScenarioError:
+    e = err.errors()[0]
+    loc = tuple(
+        p for p in e["loc"] if not (isinstance(p, str) and p.startswith(("tuple[", "function-")))
+    )
+    path = key_path(loc)
+    if prefix:
+        path = prefix + ("." + path if path and not path.startswith("[") else path)
+    kind = e["type"]
+    if kind == "extra_forbidden":
+        reason = "unknown key"
+    elif kind == "missing":
+        reason = "required key missing"
+    else:
+        reason = e["msg"]
+        if (
+            "input" in e
+            and kind not in ("value_error",)
+            and not isinstance(e["input"], dict | list)
+        ):
+            reason += f" (got {e['input']!r})"
+    more = len(err.errors()) - 1
+    if more:
+        reason += f" (and {more} more error{'s' if more > 1 else ''})"
+    return ScenarioError(file, path, reason)
+
+
+def parse(raw: Any, file: Path) -> Scenario:
+    if not isinstance(raw, dict):
+        raise ScenarioError(file, "", "a scenario file must be a YAML mapping")
+    try:
+        return Scenario.model_validate(raw)
+    except ValidationError as err:
+        raise _first_error(file, err) from None
+
+
+def default_windows(duration: float) -> dict[str, tuple[float, float]]:
+    """J over [2, T] (the seed's (2-37) on [2, 10]); efforts over [0.2, T] (Sec. 2.4);
+    final tracking error over the last second."""
+    return {
+        "J": (min(2.0, duration / 5), duration),
+        "max_u_norm": (min(0.2, duration / 50), duration),
+        "max_abs_u": (min(0.2, duration / 50), duration),
+        "final_tracking_error": (max(0.0, duration - 1.0), duration),
+    }
+
+
+def _vector(file: Path, path: str, texts: list[Expr], m: int) -> VectorExpr:
+    if len(texts) != m:
+        raise ScenarioError(
+            file, path, f"needs {m} expressions (one per coordinate), got {len(texts)}"
+        )
+    try:
+        return VectorExpr.from_strings(texts)
+    except ExprError as e:
+        raise ScenarioError(file, path, str(e)) from None
+
+
+def resolve(spec: Scenario, file: Path) -> Loaded:
+    """Cross-reference names, parse expressions and check the graph (see module docstring)."""
+    plant = PLANTS[spec.plant.kind]
+    m = plant.m
+
+    def fail(path: str, reason: str) -> ScenarioError:
+        return ScenarioError(file, path, reason)
+
+    names = [a.name for a in spec.agents]
+    for k, n in enumerate(names):
+        if n in names[:k]:
+            raise fail(f"agents[{k}].name", f"duplicate agent name '{n}'")
+    lnames = [ldr.name for ldr in spec.leaders]
+    for k, n in enumerate(lnames):
+        if n in lnames[:k] or n in names:
+            raise fail(f"leaders[{k}].name", f"duplicate name '{n}'")
+    fol_list = ", ".join(names)
+
+    params, q0, qd0 = {}, {}, {}
+    for k, a in enumerate(spec.agents):
+        try:
+            params[a.name] = plant.parse_params(a.params)
+        except ValidationError as err:
+            raise _first_error(file, err, prefix=f"agents[{k}].params") from None
+        try:
+            plant.spec(params[a.name])  # realizability (e.g. positive inertias)
+        except ValueError as e:
+            raise fail(f"agents[{k}].params", str(e)) from None
+        for key, val in (("q0", a.q0), ("qd0", a.qd0)):
+            if val is not None and len(val) != m:
+                raise fail(f"agents[{k}].{key}", f"needs {m} values ({', '.join(plant.coords)})")
+        q0[a.name] = np.array(a.q0 if a.q0 is not None else np.zeros(m), dtype=float)
+        qd0[a.name] = np.array(a.qd0 if a.qd0 is not None else np.zeros(m), dtype=float)
+
+    leaders = {
+        ldr.name: ExprTrajectory(
+            _vector(file, f"leaders[{k}].trajectory.expr", ldr.trajectory.expr, m)
+        )
+        for k, ldr in enumerate(spec.leaders)
+    }
+
+    net = spec.network
+    edges = []
+    for k, e in enumerate(net.edges):
+        for end in e[:2]:
+            if end not in names:
+                raise fail(
+                    f"network.edges[{k}]", f"unknown follower '{end}' (followers: {fol_list})"
+                )
+        w = e[2] if len(e) == 3 else net.weights.a
+        if w <= 0:
+            raise fail(f"network.edges[{k}]", f"weight must be > 0, got {w}")
+        edges.append((e[0], e[1], float(w)))
+    for i, row in net.pins.items():
+        if i not in names:
+            raise fail(f"network.pins.{i}", f"unknown follower '{i}' (followers: {fol_list})")
+        for ldr, w in row.items():
+            if ldr not in lnames:
+                raise fail(
+                    f"network.pins.{i}.{ldr}",
+                    f"unknown leader '{ldr}' (leaders: {', '.join(lnames)})",
+                )
+            if w <= 0:
+                raise fail(f"network.pins.{i}.{ldr}", f"pin weight must be > 0, got {w}")
+    graph = Graph.build(names, lnames, edges, net.pins, directed=net.directed)
+
+    disturbances = {}
+    for i, d in spec.disturbance.items():
+        if i not in names:
+            raise fail(f"disturbance.{i}", f"unknown follower '{i}' (followers: {fol_list})")
+        disturbances[i] = _vector(file, f"disturbance.{i}.expr", d.expr, m)
+
+    ctl = spec.controller
+    if ctl.type not in CONTROLLERS:
+        raise fail(
+            "controller.type",
+            f"unknown controller '{ctl.type}' (known: {', '.join(sorted(CONTROLLERS))})",
+        )
+    cls = CONTROLLERS[ctl.type]
+    for i in ctl.per_agent:
+        if i not in names:
+            raise fail(
+                f"controller.per_agent.{i}", f"unknown follower '{i}' (followers: {fol_list})"
+            )
+    gains = {}
+    for i in names:
+        raw = {**ctl.gains, **ctl.per_agent.get(i, {})}
+        try:
+            gains[i] = cls.GainsModel.model_validate(raw)
+        except ValidationError as err:
+            where = f"controller.per_agent.{i}" if i in ctl.per_agent else "controller.gains"
+            raise _first_error(file, err, prefix=where) from None
+    if ctl.type == "rise":
+        if len(lnames) != 1:
+            raise fail(
+                "leaders", f"the rise controller synchronizes to one leader, got {len(lnames)}"
+            )
+        try:
+            graph.check_assumption_2_5()
+        except GraphError as e:
+            raise fail("network", f"{e} (Assumption 2.5 of the seed)") from None
+
+    T = spec.time.duration
+    windows = default_windows(T)
+    for name in METRIC_NAMES:
+        w = getattr(spec.metrics, name).window
+        if w is not None:
+            if not (0 <= w[0] < w[1] <= T + 1e-12):
+                raise fail(
+                    f"metrics.{name}.window", f"needs 0 <= t1 < t2 <= duration ({T}), got {list(w)}"
+                )
+            windows[name] = (float(w[0]), float(w[1]))
+    for k, c in enumerate(spec.checks):
+        if c.max is None and c.min is None:
+            raise fail(f"checks[{k}]", "a check needs a bound: max, min or both")
+        for key in ("max", "min"):
+            b = getattr(c, key)
+            vector_metric = c.metric == "max_abs_u"
+            if isinstance(b, list) and (not vector_metric or len(b) != m):
+                want = f"a list of {m} bounds" if vector_metric else "one number"
+                raise fail(f"checks[{k}].{key}", f"{c.metric} takes {want}")
+            if isinstance(b, float) and not math.isfinite(b):
+                raise fail(f"checks[{k}].{key}", "bound must be finite")
+    if spec.time.dt * spec.time.control_every > T:
+        raise fail("time", "control period dt * control_every exceeds the duration")
+    return Loaded(spec, file, plant, params, q0, qd0, leaders, disturbances, graph, gains, windows)
+
+
+def load(path: str | Path, seed: int | None = None) -> Loaded:
+    """Read, validate and resolve a scenario file; `seed` overrides the file's seed."""
+    file = Path(path)
+    spec = parse(read_yaml(file), file)
+    if seed is not None:
+        spec = spec.model_copy(update={"seed": int(seed)})
+    return resolve(spec, file)

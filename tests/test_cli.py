@@ -1,0 +1,155 @@
+"""The command line as a user meets it: exit codes, one-line errors, outputs, determinism."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from mjsync.cli import main
+from tests.conftest import SHORT, SHORT_METRICS
+
+
+def mjsync(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "mjsync", *args],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        timeout=300,
+    )
+
+
+def test_failing_check_exits_1_naming_check(variant, capsys) -> None:
+    p = variant({**SHORT, "checks": [{"metric": "J", "max": 1e-6}]})
+    assert main(["check", str(p)]) == 1
+    err = capsys.readouterr().err
+    assert "check J = " in err and "violates <= 1e-06" in err
+
+
+def test_passing_check_exits_0(variant) -> None:
+    p = variant({**SHORT, "checks": [{"metric": "max_abs_u", "max": [1e4, 1e4]}]})
+    assert main(["check", str(p)]) == 0
+
+
+@pytest.mark.parametrize(
+    ("text", "needle"),
+    [
+        ("schema_version: 1\nname: x\n  bad: [indent\n", "invalid YAML"),
+        ("- just\n- a list\n", "must be a YAML mapping"),
+    ],
+)
+def test_malformed_yaml_exit_2_one_line(tmp_path: Path, text: str, needle: str) -> None:
+    p = tmp_path / "bad.yaml"
+    p.write_text(text)
+    for cmd in ("check", "run", "validate"):
+        r = mjsync(cmd, str(p))
+        assert r.returncode == 2, r.stderr
+        lines = r.stderr.strip().splitlines()
+        assert len(lines) == 1 and "Traceback" not in r.stderr
+        assert str(p) in lines[0] and needle in lines[0]
+
+
+@pytest.mark.parametrize(
+    ("overrides", "path", "reason"),
+    [
+        ({"time": {"duraton": 3}}, "time.duraton", "unknown key"),
+        ({"controller": {"gains": {"k": -1}}}, "controller.gains.k", "greater than 0"),
+        ({"controller": {"gains": {"kk": 1}}}, "controller.gains.kk", "unknown key"),
+        ({"network": {"edges": [["f1", "f9"]]}}, "network.edges[0]", "unknown follower 'f9'"),
+        ({"network": {"pins": {}}}, "network", "no follower is pinned"),
+        (
+            {"network": {"edges": [["f1", "f2"], ["f3", "f4"]]}},
+            "network",
+            "not connected: components {f1, f2} | {f3, f4}",
+        ),
+        (
+            {"leaders": [{"name": "L", "trajectory": {"expr": ["2*sin(2*t)", "foo(t)"]}}]},
+            "leaders[0].trajectory.expr",
+            "foo",
+        ),
+        ({"disturbance": {"f1": {"expr": ["1"]}}}, "disturbance.f1.expr", "needs 2 expressions"),
+        ({"plant": {"kind": "tank"}}, "plant.kind", "unknown plant kind 'tank'"),
+        ({"schema_version": 7}, "schema_version", "1"),
+    ],
+)
+def test_bad_input_names_file_key_and_reason(variant, overrides, path, reason) -> None:
+    p = variant(overrides)
+    r = mjsync("validate", str(p))
+    assert r.returncode == 2
+    line = r.stderr.strip()
+    assert "\n" not in line and "Traceback" not in line
+    assert line.startswith(f"error: {p}: {path}: "), line
+    assert reason in line, line
+
+
+def test_duplicate_yaml_key_is_an_error(tmp_path: Path, variant) -> None:
+    p = variant()
+    p.write_text(p.read_text() + "seed: 3\n")
+    r = mjsync("validate", str(p))
+    assert r.returncode == 2 and "duplicate key 'seed'" in r.stderr
+
+
+def test_run_writes_outputs_and_metrics_fields(variant, tmp_path: Path) -> None:
+    p = variant(SHORT)
+    out = tmp_path / "out"
+    assert main(["run", str(p), "--out", str(out)]) == 0
+    m = json.loads((out / "metrics.json").read_text())
+    for key in (
+        "J",
+        "max_u_norm",
+        "max_abs_u",
+        "final_tracking_error",
+        "diverged",
+        "wall_time_s",
+        "loop_time_s",
+        "steps",
+        "checks",
+    ):
+        assert key in m, key
+    assert m["steps"] == 1000 and m["diverged"] is False and len(m["max_abs_u"]) == 2
+    z = np.load(out / "trajectory.npz")
+    assert z["q"].shape == (1000, 4, 2) and z["u"].shape == (1000, 4, 2)
+    assert list(z["agents"]) == ["f1", "f2", "f3", "f4"]
+    assert (out / "recording.rrd").stat().st_size > 0
+
+
+def test_same_seed_bit_identical_trajectory(variant, tmp_path: Path) -> None:
+    p = variant(SHORT)
+    for k in (1, 2):
+        assert (
+            main(["run", str(p), "--out", str(tmp_path / f"r{k}"), "--no-record", "--seed", "5"])
+            == 0
+        )
+    a = (tmp_path / "r1" / "trajectory.npz").read_bytes()
+    b = (tmp_path / "r2" / "trajectory.npz").read_bytes()
+    assert a == b
+
+
+def test_divergence_detected_reported_and_outputs_kept(variant, tmp_path: Path) -> None:
+    p = variant(
+        {"time": {"duration": 3.0}, "metrics": SHORT_METRICS, "controller": {"gains": {"k": 400}}}
+    )
+    out = tmp_path / "div"
+    r = mjsync("run", str(p), "--out", str(out))
+    assert r.returncode == 1
+    assert "DIVERGED: diverged at t = " in r.stdout and "agent f" in r.stdout
+    m = json.loads((out / "metrics.json").read_text())
+    assert m["diverged"] is True and 0 < m["divergence"]["t"] < 3.0
+    z = np.load(out / "trajectory.npz")
+    assert 0 < len(z["t"]) < 3000  # what ran before the divergence is kept
+    assert (out / "recording.rrd").exists()
+
+
+def test_packaged_scenario_by_name_from_any_directory(tmp_path: Path) -> None:
+    r = mjsync("validate", "ch2_sync_rise", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+
+
+def test_view_missing_file_exit_2(tmp_path: Path) -> None:
+    r = mjsync("view", str(tmp_path / "nope.rrd"))
+    assert r.returncode == 2 and "no such recording file" in r.stderr

@@ -1,0 +1,252 @@
+"""Tests of mjsync.record: a small composed world is simulated, recorded and read back."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+import rerun as rr
+from rerun.chunk import RrdReader
+
+from mjsync.record import (
+    AgentTrack,
+    GhostTrack,
+    RecordingInput,
+    blueprint,
+    write_recording,
+)
+
+COORDS = ["q1", "q2"]
+
+
+def _arm_body(prefix: str, x: float, y: float, rgba1: str, rgba2: str) -> str:
+    """MJCF of one planar two-link arm (vertical hinge axes) with prefixed names."""
+    return f"""
+    <body name="{prefix}base" pos="{x} {y} 0.05">
+      <geom name="{prefix}pedestal" type="cylinder" size="0.06 0.05" pos="0 0 -0.05"
+            rgba="0.3 0.3 0.35 1"/>
+      <geom name="{prefix}hub" type="sphere" size="0.04" rgba="0.3 0.3 0.35 1"/>
+      <body name="{prefix}link1">
+        <joint name="{prefix}q1" type="hinge" axis="0 0 1" damping="0.5"/>
+        <geom name="{prefix}link1_geom" type="capsule" fromto="0 0 0 0.5 0 0" size="0.03"
+              rgba="{rgba1}"/>
+        <body name="{prefix}link2" pos="0.5 0 0">
+          <joint name="{prefix}q2" type="hinge" axis="0 0 1" damping="0.2"/>
+          <geom name="{prefix}link2_geom" type="capsule" fromto="0 0 0 0.4 0 0" size="0.025"
+                rgba="{rgba2}"/>
+          <geom name="{prefix}tip" type="box" size="0.03 0.03 0.03" pos="0.4 0 0"
+                rgba="{rgba2}"/>
+        </body>
+      </body>
+    </body>"""
+
+
+def _world_xml(names: list[str], spacing: float = 1.0) -> str:
+    bodies = "".join(
+        _arm_body(f"{n}/", spacing * i, 0.0, "0.2 0.5 0.85 1", "0.9 0.55 0.15 1")
+        for i, n in enumerate(names)
+    )
+    motors = "".join(f'<motor name="{n}/u{k}" joint="{n}/q{k}"/>' for n in names for k in (1, 2))
+    return f"""
+<mujoco model="world">
+  <option timestep="0.002" gravity="0 0 -9.81"/>
+  <default><geom contype="0" conaffinity="0"/></default>
+  <worldbody>
+    <geom name="floor" type="plane" size="3 3 0.1" rgba="0.8 0.8 0.8 1"/>
+    {bodies}
+  </worldbody>
+  <actuator>{motors}</actuator>
+</mujoco>"""
+
+
+def _build(names: list[str], n_steps: int, n_frames: int) -> RecordingInput:
+    """Simulate the composed world under sinusoidal torques and fill a RecordingInput."""
+    model = mujoco.MjSpec.from_string(_world_xml(names)).compile()
+    data = mujoco.MjData(model)
+    ghost_model = mujoco.MjSpec.from_string(
+        f"<mujoco><worldbody>{_arm_body('', 0.5, 1.2, '1 1 1 1', '1 1 1 1')}</worldbody></mujoco>"
+    ).compile()
+    ghost_data = mujoco.MjData(ghost_model)
+
+    n_agents, m = len(names), len(COORDS)
+    frame_every = max(n_steps // n_frames, 1)
+    t = np.empty(n_steps)
+    q = np.empty((n_steps, n_agents, m))
+    u = np.empty((n_steps, n_agents, m))
+    frame_t, xpos, xquat, gpos, gquat = [], [], [], [], []
+    for k in range(n_steps):
+        phase = np.arange(n_agents)[:, None] * 0.7 + np.arange(m)[None, :]
+        ctrl = 0.4 * np.sin(2.0 * np.pi * 0.5 * data.time + phase)
+        data.ctrl[:] = ctrl.ravel()
+        mujoco.mj_step(model, data)
+        t[k] = data.time
+        q[k] = data.qpos.reshape(n_agents, m)
+        u[k] = ctrl
+        if k % frame_every == 0 and len(frame_t) < n_frames:
+            ghost_data.qpos[:] = [0.8 * np.sin(data.time), 0.5 * np.cos(data.time)]
+            mujoco.mj_kinematics(ghost_model, ghost_data)
+            frame_t.append(data.time)
+            xpos.append(data.xpos.copy())
+            xquat.append(data.xquat.copy())
+            gpos.append(ghost_data.xpos.copy())
+            gquat.append(ghost_data.xquat.copy())
+    q_leader = np.stack([0.8 * np.sin(t), 0.5 * np.cos(t)], axis=1)[:, None, :]
+
+    agents = [
+        AgentTrack(
+            name=n,
+            body_ids=[model.body(f"{n}/{b}").id for b in ("base", "link1", "link2")],
+            base=model.body(f"{n}/base").pos.copy(),
+        )
+        for n in names
+    ]
+    return RecordingInput(
+        name="test_two_arms",
+        model=model,
+        frame_t=np.array(frame_t),
+        xpos=np.array(xpos),
+        xquat=np.array(xquat),
+        agents=agents,
+        ghosts=[GhostTrack("L", ghost_model, np.array(gpos), np.array(gquat))],
+        edges=[(names[i], names[i + 1]) for i in range(n_agents - 1)],
+        pins=[("L", names[0])],
+        t=t,
+        coord_names=COORDS,
+        error=q_leader - q,
+        effort=u,
+        extra_series={f"delay/{names[0]}": np.full((n_steps, 1), 0.01)},
+    )
+
+
+def _rerun_cli() -> list[str]:
+    """The `rerun` command line that ships with the SDK (next to this interpreter)."""
+    exe = Path(sys.executable).with_name("rerun")
+    if exe.exists():
+        return [str(exe)]
+    found = shutil.which("rerun")
+    return [found] if found else [sys.executable, "-m", "rerun"]
+
+
+@pytest.fixture(scope="module")
+def small(tmp_path_factory: pytest.TempPathFactory) -> tuple[RecordingInput, Path]:
+    rec_in = _build(["a", "b"], n_steps=400, n_frames=40)
+    path = tmp_path_factory.mktemp("rec") / "two_arms.rrd"
+    write_recording(path, rec_in)
+    return rec_in, path
+
+
+def test_shapes_of_input(small: tuple[RecordingInput, Path]) -> None:
+    rec_in, _ = small
+    assert rec_in.xpos.shape == (40, rec_in.model.nbody, 3)
+    assert rec_in.error.shape == (400, 2, 2)
+
+
+def test_rrd_verify(small: tuple[RecordingInput, Path]) -> None:
+    _, path = small
+    res = subprocess.run(
+        [*_rerun_cli(), "rrd", "verify", str(path)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert res.returncode == 0, res.stdout + res.stderr
+
+
+def _chunks(path: Path) -> list[rr.chunk.Chunk]:
+    return list(RrdReader(path).stream().to_chunks())
+
+
+def test_entity_paths(small: tuple[RecordingInput, Path]) -> None:
+    _, path = small
+    paths = {c.entity_path for c in _chunks(path)}
+    expected = {
+        "/world/agents/a/link1",
+        "/world/agents/a/link1/link1_geom",
+        "/world/agents/b/link2/tip",
+        "/world/agents/a/base/pedestal",
+        "/world/agents/a/label",
+        "/world/leaders/L/ghost/link1",
+        "/world/leaders/L/ghost/link2/link2_geom",
+        "/world/leaders/L/label",
+        "/world/network/edges",
+        "/world/network/pins",
+        "/plots/error/a/q1",
+        "/plots/effort/b/q2",
+        "/plots/delay/a",
+    }
+    assert expected <= paths, sorted(expected - paths)
+    # the world body and the floor plane are not drawn
+    assert not any(p.startswith("/world/agents/world") or "floor" in p for p in paths)
+
+
+def _rows_on(chunks: list[rr.chunk.Chunk], entity: str, timeline: str) -> int:
+    return sum(
+        c.num_rows
+        for c in chunks
+        if c.entity_path == entity and not c.is_static and timeline in c.timeline_names
+    )
+
+
+def test_transform_column_rows(small: tuple[RecordingInput, Path]) -> None:
+    rec_in, path = small
+    chunks = _chunks(path)
+    n_frames = len(rec_in.frame_t)
+    for entity in ("/world/agents/a/link1", "/world/leaders/L/ghost/link2"):
+        assert _rows_on(chunks, entity, "sim_time") == n_frames
+        cols = {
+            f.name
+            for c in chunks
+            if c.entity_path == entity and not c.is_static
+            for f in c.to_record_batch().schema
+        }
+        assert any("Transform3D:translation" in n for n in cols), cols
+        assert any("Transform3D:quaternion" in n for n in cols), cols
+    assert _rows_on(chunks, "/plots/error/a/q1", "sim_time") == len(rec_in.t)
+    # geometry is static
+    geom = [c for c in chunks if c.entity_path == "/world/agents/a/link1/link1_geom"]
+    assert geom and all(c.is_static for c in geom)
+
+
+def test_blueprint_in_file(small: tuple[RecordingInput, Path]) -> None:
+    rec_in, path = small
+    assert RrdReader(path).blueprints(), "no default blueprint stored in the file"
+    assert isinstance(blueprint(rec_in), rr.blueprint.Blueprint)
+
+
+def test_write_time_large(tmp_path: Path) -> None:
+    """F=500 frames, N=10,000 samples, 4 agents: print the write time (no assertion on it)."""
+    rec_in = _build(["f1", "f2", "f3", "f4"], n_steps=10_000, n_frames=500)
+    assert len(rec_in.frame_t) == 500
+    path = tmp_path / "four_arms.rrd"
+    t0 = time.perf_counter()
+    write_recording(path, rec_in)
+    dt = time.perf_counter() - t0
+    print(
+        f"\nwrite_recording: F=500, N=10000, 4 agents: {dt * 1e3:.1f} ms, "
+        f"{path.stat().st_size / 1e6:.2f} MB"
+    )
+    assert _rows_on(_chunks(path), "/world/agents/f3/link2", "sim_time") == 500
+
+
+def test_without_ghosts_or_edges(tmp_path: Path) -> None:
+    """A leader with no ghost gets its marker above its pinned follower; empty lists are fine."""
+    rec_in = _build(["a", "b"], n_steps=100, n_frames=10)
+    rec_in.ghosts, rec_in.edges, rec_in.extra_series = [], [], {}
+    path = tmp_path / "bare.rrd"
+    write_recording(path, rec_in)
+    paths = {c.entity_path for c in _chunks(path)}
+    assert {"/world/leaders/L/label", "/world/network/pins", "/plots/effort/a/q1"} <= paths
+    assert not any(p.startswith("/world/leaders/L/ghost") for p in paths)
+
+
+def test_bad_shapes_rejected(tmp_path: Path) -> None:
+    rec_in = _build(["a", "b"], n_steps=100, n_frames=10)
+    rec_in.error = rec_in.error[:, :1]
+    with pytest.raises(ValueError, match="error"):
+        write_recording(tmp_path / "bad.rrd", rec_in)
