@@ -40,6 +40,7 @@ class RunReport:
             "divergence": None
             if r.divergence is None
             else {"t": r.divergence.t, "agent": r.divergence.agent, "reason": r.divergence.reason},
+            "aborted": r.aborted,
             "wall_time_s": self.wall_time_s,
             "loop_time_s": r.loop_time_s,
             "steps": r.steps,

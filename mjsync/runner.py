@@ -14,6 +14,7 @@ tells the time, the agent and why; everything recorded up to then is kept.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import mujoco
@@ -25,6 +26,8 @@ from mjsync.scenario import Loaded
 from mjsync.world import World
 
 _BADQACC = int(mujoco.mjtWarning.mjWARN_BADQACC)
+
+Abort = Callable[[float, np.ndarray], str | None]
 
 
 @dataclass(frozen=True)
@@ -62,6 +65,7 @@ class Result:
     qd_leaders: np.ndarray
     frames: Frames | None
     divergence: Divergence | None
+    aborted: str | None
     loop_time_s: float
     steps: int  # physics steps taken
 
@@ -186,7 +190,10 @@ class Runner:
         acc = [np.max(np.abs(d.qacc[s.dadr])) for s in self.world.agents]
         return self.world.agents[int(np.nanargmax(acc))].name if acc else "?"
 
-    def run(self, record_frames: bool = True) -> Result:
+    def run(self, record_frames: bool = True, abort: Abort | None = None) -> Result:
+        """Simulate the whole scenario. `abort(t, U)` is asked after every control step; a
+        non-None answer stops the run early and is kept in `Result.aborted` (sweeps use it to
+        stop a sample as soon as it breaks an effort bound)."""
         L = self.loaded
         tspec = L.spec.time
         m, d = self.world.model, self.world.data
@@ -201,6 +208,7 @@ class Runner:
         next_frame = 0.0
         dist = np.zeros((nA, dim))
         divergence = None
+        aborted = None
         steps = 0
         done = 0
         t0 = time.perf_counter()
@@ -234,6 +242,10 @@ class Runner:
             divergence = self._check(t + self.dt_control, U_k)
             if divergence is not None:
                 break
+            if abort is not None:
+                aborted = abort(t, U_k)
+                if aborted is not None:
+                    break
         loop_time = time.perf_counter() - t0
         frames = None
         if record_frames and ft:
@@ -252,6 +264,7 @@ class Runner:
             qd_leaders=QDL[:done],
             frames=frames,
             divergence=divergence,
+            aborted=aborted,
             loop_time_s=loop_time,
             steps=steps,
         )
