@@ -1,4 +1,4 @@
-"""The `mjsync` command: run | check | validate | view.
+"""The `mjsync` command: run | check | validate | view | sweep.
 
 Exit codes: 0 success, 1 a check failed or the simulation diverged, 2 bad input (one line on
 stderr naming the file, the key path and the reason; no traceback).
@@ -103,6 +103,71 @@ def cmd_view(args: argparse.Namespace) -> int:
     return subprocess.call(cmd)
 
 
+def _positive(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {n}")
+    return n
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    """Gain-tuning sweep (the seed's Sec. 2.4 protocol); exit 0 when it finishes, even with no
+    feasible sample, 2 for bad input, 130 on Ctrl-C (143 on SIGTERM) after flushing results."""
+    import signal
+
+    from mjsync import sweep as sw
+
+    try:
+        sweep = sw.load_sweep(args.sweep, budget=args.budget)
+        if args.address and args.backend != "ray":
+            raise sw.SweepUsageError("--address is for --backend ray")
+    except sw.SweepUsageError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    out = Path(args.out) if args.out else sw.default_out(sweep)
+    workers = args.workers or sw.default_workers()
+    got: list[int] = []
+
+    def on_term(signum: int, frame: object) -> None:
+        got.append(signum)
+        raise KeyboardInterrupt
+
+    prev = signal.signal(signal.SIGTERM, on_term)
+    try:
+        outcome = sw.run_sweep(
+            sweep,
+            out,
+            backend=args.backend,
+            workers=workers,
+            address=args.address,
+            resume=args.resume,
+        )
+    except sw.SweepUsageError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except sw.Interrupted as e:
+        for line in e.outcome.notes:
+            print(f"note: {line}", file=sys.stderr)
+        for line in sw.summary_lines(e.outcome.summary, e.outcome.files):
+            print(line)
+        return 128 + (got[0] if got else signal.SIGINT)
+    finally:
+        signal.signal(signal.SIGTERM, prev)
+    for line in outcome.notes:
+        print(f"note: {line}", file=sys.stderr)
+    for line in sw.summary_lines(outcome.summary, outcome.files):
+        print(line)
+    if outcome.summary["best"] is None:
+        print(
+            f"WARNING: sweep {sweep.spec.name}: no feasible sample in {outcome.summary['samples']}",
+            file=sys.stderr,
+        )
+    return EXIT_OK
+
+
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="mjsync", description="MuJoCo benchmark for decentralized control (Klotz 2015)."
@@ -129,6 +194,18 @@ def parser() -> argparse.ArgumentParser:
     w.add_argument("recording")
     w.add_argument("--web", action="store_true", help="serve the web viewer instead")
     w.set_defaults(fn=cmd_view)
+    s = sub.add_parser(
+        "sweep",
+        help="gain-tuning sweep: sample gains, run each, keep the best feasible (seed Sec. 2.4)",
+    )
+    s.add_argument("sweep", help="sweep YAML (see README, Gain tuning)")
+    s.add_argument("--budget", type=_positive, help="samples 0..N-1 (overrides the file's)")
+    s.add_argument("--workers", type=_positive, help="parallel workers (default: CPU count)")
+    s.add_argument("--backend", choices=("local", "ray"), default="local")
+    s.add_argument("--address", help="Ray cluster to join (--backend ray; default: start one)")
+    s.add_argument("--out", help="output folder (default runs/sweeps/<name>)")
+    s.add_argument("--resume", action="store_true", help="continue the sweep in --out")
+    s.set_defaults(fn=cmd_sweep)
     return p
 
 

@@ -55,6 +55,7 @@ __all__ = [
     "Var",
     "VectorExpr",
     "parse",
+    "scalar_list_fn",
 ]
 
 MAX_LENGTH = 10_000  # characters of one expression
@@ -377,6 +378,9 @@ class Call(Node):
         (arg,) = self.args
         if isinstance(arg, Var):
             return fn
+        c = _coefficient_of_t(arg)
+        if c is not None:  # fn(c*t), the common sin(w*t): one closure level less
+            return lambda t: fn(c * t)
         g = arg._scalar()
         return lambda t: fn(g(t))
 
@@ -390,6 +394,13 @@ class Call(Node):
             return fn
         g = arg._array()
         return lambda t: fn(g(t))
+
+
+def _coefficient_of_t(n: Node) -> float | None:
+    """c if `n` is the tree c*t (Mul(Const(c), Var())), else None."""
+    if isinstance(n, Mul) and isinstance(n.left, Const) and isinstance(n.right, Var):
+        return n.left.value
+    return None
 
 
 def _scalar_sign(x: float) -> float:
@@ -438,6 +449,17 @@ def _compile_binary(symbol: str, left: Node, right: Node, *, scalar: bool) -> Ca
         return _CV[symbol](left.value)
     if isinstance(left, Var) and isinstance(right, Const):
         return _VC[symbol](right.value)
+    if (
+        scalar
+        and symbol == "*"
+        and isinstance(left, Const)
+        and isinstance(right, Call)
+        and len(right.args) == 1
+    ):
+        # a*fn(c*t) (e.g. 2*sin(3*t)) in one closure; the same operations in the same order
+        a, fn, c = left.value, _SCALAR_FUNCS[right.func], _coefficient_of_t(right.args[0])
+        if c is not None:
+            return lambda t: a * fn(c * t)
     if isinstance(left, Const):
         return _CN[symbol](left.value, right._scalar() if scalar else right._array())
     if isinstance(right, Const):
@@ -938,7 +960,18 @@ class VectorExpr:
     """A vector of expressions in t (e.g. a leader trajectory q_L(t) in R^m) with its exact
     first and second derivatives, built once at construction."""
 
-    __slots__ = ("_a0", "_a1", "_a2", "_f0", "_f1", "_f2", "d1_exprs", "d2_exprs", "exprs")
+    __slots__ = (
+        "_a0",
+        "_a1",
+        "_a2",
+        "_f0",
+        "_f012",
+        "_f1",
+        "_f2",
+        "d1_exprs",
+        "d2_exprs",
+        "exprs",
+    )
 
     def __init__(self, exprs: Sequence[Expr]) -> None:
         if len(exprs) == 0:
@@ -949,6 +982,7 @@ class VectorExpr:
         self._f0 = _vector_fn(self.exprs)
         self._f1 = _vector_fn(self.d1_exprs)
         self._f2 = _vector_fn(self.d2_exprs)
+        self._f012 = _vector_fn(self.exprs + self.d1_exprs + self.d2_exprs)
         self._a0 = tuple(e.array_fn for e in self.exprs)
         self._a1 = tuple(e.array_fn for e in self.d1_exprs)
         self._a2 = tuple(e.array_fn for e in self.d2_exprs)
@@ -993,21 +1027,52 @@ class VectorExpr:
         """Exact d^2q/dt^2 at t, shape (dim,)."""
         return self._eval(self._f2, self.d2_exprs, t)
 
+    def values(self, t: float) -> list[float]:
+        """q(t) as a list of floats (checked like :meth:`value`; no array is built)."""
+        return self._eval_list(self._f0, self.exprs, t)
+
+    def d1_values(self, t: float) -> list[float]:
+        """dq/dt at t as a list of floats."""
+        return self._eval_list(self._f1, self.d1_exprs, t)
+
+    def d2_values(self, t: float) -> list[float]:
+        """d^2q/dt^2 at t as a list of floats."""
+        return self._eval_list(self._f2, self.d2_exprs, t)
+
+    def state_values(self, t: float) -> list[float]:
+        """q(t), q'(t) and q''(t) concatenated (3 * dim floats), in one evaluation and one
+        check; an error is reported as :meth:`value`, :meth:`d1`, :meth:`d2` (in that order)
+        would report it."""
+        try:
+            vals = self._f012(t)
+            s = sum(vals)
+            if s - s == 0.0:
+                return vals
+        except (ArithmeticError, ValueError):
+            pass
+        return self.values(t) + self.d1_values(t) + self.d2_values(t)
+
     @staticmethod
     def _eval(fn: Callable[[float], list[float]], exprs: tuple[Expr, ...], t: float) -> np.ndarray:
+        return np.array(VectorExpr._eval_list(fn, exprs, t), dtype=float)
+
+    @staticmethod
+    def _eval_list(
+        fn: Callable[[float], list[float]], exprs: tuple[Expr, ...], t: float
+    ) -> list[float]:
         try:
             vals = fn(t)
             s = sum(vals)
             if s - s == 0.0:  # every entry finite (or a rare overflow of the sum; see below)
-                return np.array(vals, dtype=float)
+                return vals
         except (ArithmeticError, ValueError):
             pass
         # Slow path: find the failing entry and report it (or, if the check above was a false
         # alarm from an overflowing sum of finite values, return the values).
-        out = np.empty(len(exprs))
+        out = []
         for i, e in enumerate(exprs):
             try:
-                out[i] = e.evaluate(t)
+                out.append(float(e.evaluate(t)))
             except ExprError as exc:
                 raise exc.with_index(i) from None
         return out
@@ -1052,14 +1117,29 @@ def _entry(item: object) -> Expr:
 
 def _vector_fn(exprs: tuple[Expr, ...]) -> Callable[[float], list[float]]:
     """One closure returning the list of the entries' values at a float t."""
-    fns = tuple(e.scalar_fn for e in exprs)
-    if len(fns) == 1:
+    return scalar_list_fn(tuple(e.scalar_fn for e in exprs))
+
+
+def scalar_list_fn(fns: Sequence[ScalarFn]) -> Callable[[float], list[float]]:
+    """One closure t -> [f(t) for f in fns]: unrolled up to 4 entries, longer lists as
+    concatenated halves (a list display is much cheaper than a comprehension at this size)."""
+    fns = tuple(fns)
+    n = len(fns)
+    if n == 0:
+        return lambda t: []
+    if n == 1:
         (f0,) = fns
         return lambda t: [f0(t)]
-    if len(fns) == 2:
+    if n == 2:
         f0, f1 = fns
         return lambda t: [f0(t), f1(t)]
-    if len(fns) == 3:
+    if n == 3:
         f0, f1, f2 = fns
         return lambda t: [f0(t), f1(t), f2(t)]
+    if n == 4:
+        f0, f1, f2, f3 = fns
+        return lambda t: [f0(t), f1(t), f2(t), f3(t)]
+    if n <= 16:
+        head, tail = scalar_list_fn(fns[: n // 2]), scalar_list_fn(fns[n // 2 :])
+        return lambda t: head(t) + tail(t)
     return lambda t: [f(t) for f in fns]

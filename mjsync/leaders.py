@@ -68,6 +68,11 @@ class ExprTrajectory:
         """(q_L, q_L', q_L'') at time t (s)."""
         return LeaderState(self._value(t), self._d1(t), self._d2(t))
 
+    def state_values(self, t: float) -> list[float]:
+        """q_L, q_L', q_L'' at time t concatenated into one list of 3 * dim floats (no arrays
+        built: the loop makes one read-only block of them for the leader's message)."""
+        return self.expr.state_values(t)
+
     def sample(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(q, qd, qdd) at every element of the 1-D array t, each of shape (len(t), dim)."""
         return self.expr.sample(t)

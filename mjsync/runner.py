@@ -14,18 +14,24 @@ tells the time, the agent and why; everything recorded up to then is kept.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from types import MappingProxyType
 
 import mujoco
 import numpy as np
 
-from mjsync.comms import CHANNEL_MODELS, Network
+from mjsync.comms import CHANNEL_MODELS, Fields, Network, freeze, freeze_rows
 from mjsync.controllers import CONTROLLERS, Controller, Inbox
+from mjsync.controllers.base import make_inbox
+from mjsync.expr import scalar_list_fn
+from mjsync.leaders import ExprTrajectory, LeaderTrajectory
+from mjsync.rng import stream
 from mjsync.scenario import Loaded
 from mjsync.world import World
 
 _BADQACC = int(mujoco.mjtWarning.mjWARN_BADQACC)
+_LEADER_FIELDS = ("q", "qd", "qdd")
 
 Abort = Callable[[float, np.ndarray], str | None]
 
@@ -92,7 +98,11 @@ class Result:
 
 def make_controllers(loaded: Loaded) -> dict[str, Controller]:
     cls = CONTROLLERS[loaded.spec.controller.type]
-    return {i: cls(i, loaded.gains[i], loaded.plant.m) for i in loaded.followers}
+    seed = loaded.spec.seed
+    return {
+        i: cls(i, loaded.gains[i], loaded.plant.m, stream(seed, "controller", i))
+        for i in loaded.followers
+    }
 
 
 def make_network(loaded: Loaded) -> Network:
@@ -100,8 +110,73 @@ def make_network(loaded: Loaded) -> Network:
     return Network(loaded.graph, lambda sender, receiver: model())
 
 
+Receive = Callable[[float], Fields]  # a channel's receive
+_NONE: Mapping[str, Fields] = MappingProxyType({})  # no pinned leader (shared, read-only)
+
+
+@dataclass(frozen=True, slots=True)
+class _Follower:
+    """What the loop needs per follower, resolved once: its controller, its incoming channels
+    split into neighbours and pinned leaders, and its (static) edge weights."""
+
+    name: str
+    controller: Controller
+    neighbours: tuple[tuple[str, Receive], ...]  # (j, channel j -> i's receive)
+    leaders: tuple[tuple[str, Receive], ...]
+    a: dict[str, float]
+    b: dict[str, float]
+
+    def inbox(self, t: float, dt: float, q: np.ndarray, qd: np.ndarray) -> Inbox:
+        """This follower's inbox now: its own state and what its incoming channels hold."""
+        nb = {}
+        for j, receive in self.neighbours:
+            nb[j] = receive(t)
+        ld: Mapping[str, Fields] = _NONE
+        if self.leaders:
+            ld = {}
+            for lead, receive in self.leaders:
+                ld[lead] = receive(t)
+        return make_inbox(t, dt, q, qd, nb, self.a, ld, self.b)
+
+    def inbox_again(self, t: float, prev: Inbox) -> Inbox:
+        """The inbox after round 1, every incoming channel asked again (once). An ideal
+        channel hands back the very mapping it handed back for `prev` (its live, read-only
+        view of the latest fields); when every channel does, a new inbox would hold exactly
+        the objects `prev` holds, so `prev` itself is returned."""
+        same = True
+        old = prev.neighbours
+        nb = {}
+        for j, receive in self.neighbours:
+            nb[j] = got = receive(t)
+            if got is not old.get(j):
+                same = False
+        ld: Mapping[str, Fields] = _NONE
+        if self.leaders:
+            old = prev.leaders
+            ld = {}
+            for lead, receive in self.leaders:
+                ld[lead] = got = receive(t)
+                if got is not old.get(lead):
+                    same = False
+        if same:
+            return prev
+        return make_inbox(t, prev.dt, prev.q, prev.qd, nb, self.a, ld, self.b)
+
+
+def _zero(t: float) -> float:
+    return 0.0
+
+
 class Runner:
-    """Holds the world, the channels and one controller per follower."""
+    """Holds the world, the channels and one controller per follower.
+
+    Speed (the loop runs tens of thousands of times in gain sweeps): per-follower lookups
+    (controller, incoming channels, weights) are resolved once here; each round-0 message is a
+    row of ONE read-only copy of the sensed state, a leader's message the rows of one read-only
+    block; only round-1 (published) fields are copied field by field (`comms.freeze`), since a
+    controller may publish its own arrays. Controllers and consensus sums use float arithmetic
+    (see `controllers.base`), in the same operation order as the vector formulas.
+    """
 
     def __init__(self, loaded: Loaded) -> None:
         self.loaded = loaded
@@ -113,57 +188,99 @@ class Runner:
         self._b = {i: g.pins(i) for i in g.followers}
         tspec = loaded.spec.time
         self.dt_control = tspec.dt * tspec.control_every
-        self._qadr = np.stack([s.qadr for s in self.world.agents])
-        self._dadr = np.stack([s.dadr for s in self.world.agents])
-        self._act = np.stack([s.act for s in self.world.agents])
+        # index arrays as intp: numpy's fancy indexing takes a slow path for other int types
+        self._qadr = np.stack([s.qadr for s in self.world.agents]).astype(np.intp)
+        self._dadr = np.stack([s.dadr for s in self.world.agents]).astype(np.intp)
+        self._act = np.stack([s.act for s in self.world.agents]).astype(np.intp)
         self._dist = [loaded.disturbances.get(s.name) for s in self.world.agents]
+        # Every disturbance entry as one flat list of scalar evaluators, in the order of
+        # qfrc_applied[_dadr] (agents without a disturbance contribute zeros).
+        self._dist_fns = tuple(
+            f
+            for expr, slot in zip(self._dist, self.world.agents, strict=True)
+            for f in (
+                (e.scalar_fn for e in expr.exprs) if expr is not None else [_zero] * len(slot.dadr)
+            )
+        )
+        self._dist_values = scalar_list_fn(self._dist_fns)
         self._publishes = any(c.publishes for c in self.controllers.values())
+        self._followers: list[_Follower] = []
+        for i in loaded.followers:
+            inc = self.network.incoming(i)
+            self._followers.append(
+                _Follower(
+                    name=i,
+                    controller=self.controllers[i],
+                    neighbours=tuple((j, inc[j].receive) for j in self._a[i]),
+                    leaders=tuple((lead, inc[lead].receive) for lead in self._b[i]),
+                    a=self._a[i],
+                    b=self._b[i],
+                )
+            )
 
     # -- one control step ---------------------------------------------------------------
     def sense(self) -> tuple[np.ndarray, np.ndarray]:
         d = self.world.data
         return d.qpos[self._qadr], d.qvel[self._dadr]
 
-    def _inbox(self, i: str, t: float, q: np.ndarray, qd: np.ndarray) -> Inbox:
-        msgs = self.network.collect(i, t)
-        a, b = self._a[i], self._b[i]
-        return Inbox(
-            t=t,
-            dt=self.dt_control,
-            q=q,
-            qd=qd,
-            neighbours={j: msgs[j] for j in a},
-            a=a,
-            leaders={lead: msgs[lead] for lead in b},
-            b=b,
-        )
-
     def broadcast_leaders(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         qs, qds = [], []
         for name, traj in self.loaded.leaders.items():
-            st = traj.state(t)
-            self.network.broadcast(name, t, {"q": st.q, "qd": st.qd, "qdd": st.qdd})
-            qs.append(st.q)
-            qds.append(st.qd)
+            msg = self._leader_message(traj, t)
+            self.network.broadcast_frozen(name, t, msg)
+            qs.append(msg["q"])
+            qds.append(msg["qd"])
         return np.array(qs), np.array(qds)
+
+    @staticmethod
+    def _leader_message(traj: LeaderTrajectory, t: float) -> dict[str, np.ndarray]:
+        """{"q", "qd", "qdd"} of a leader at t, frozen (for an expression leader: the rows of
+        one read-only block, evaluated without intermediate arrays)."""
+        if isinstance(traj, ExprTrajectory):
+            return freeze_rows(traj.state_values(t), _LEADER_FIELDS)
+        st = traj.state(t)
+        return freeze({"q": st.q, "qd": st.qd, "qdd": st.qdd})
 
     def control_step(self, t: float) -> np.ndarray:
         """Communicate and compute every follower's u at time t from the current state.
 
         Leaders must have broadcast for time t first (`broadcast_leaders`)."""
         Q, QD = self.sense()
-        names = self.loaded.followers
+        return self._control(t, Q, QD)
+
+    def _control(self, t: float, Q: np.ndarray, QD: np.ndarray) -> np.ndarray:
+        """`control_step` from the sensed state (Q, QD): fresh arrays that this call makes
+        read-only and hands out (row views) as the round-0 messages and the agents' own q, qd;
+        the caller must not write to them afterwards."""
+        Q.setflags(write=False)
+        QD.setflags(write=False)
+        dt = self.dt_control
         net = self.network
-        for k, i in enumerate(names):
-            net.broadcast(i, t, {"q": Q[k], "qd": QD[k]})
-        inboxes = [self._inbox(i, t, Q[k], QD[k]) for k, i in enumerate(names)]
+        send = net.broadcast_frozen
+        fol = self._followers
+        own = [(Q[k], QD[k]) for k in range(len(fol))]
+        for f, (q, qd) in zip(fol, own, strict=True):
+            send(f.name, t, {"q": q, "qd": qd})
+        inboxes = [f.inbox(t, dt, q, qd) for f, (q, qd) in zip(fol, own, strict=True)]
         if self._publishes:
-            for i, inbox in zip(names, inboxes, strict=True):
-                net.broadcast(i, t, self.controllers[i].publish(inbox))
-            inboxes = [self._inbox(i, t, Q[k], QD[k]) for k, i in enumerate(names)]
-        return np.array(
-            [self.controllers[i].control(ib) for i, ib in zip(names, inboxes, strict=True)]
-        )
+            for f, inbox in zip(fol, inboxes, strict=True):
+                net.broadcast(f.name, t, f.controller.publish(inbox))
+            inboxes = [f.inbox_again(t, ib) for f, ib in zip(fol, inboxes, strict=True)]
+        return np.array([f.controller.control(ib) for f, ib in zip(fol, inboxes, strict=True)])
+
+    def _disturbance(self, t: float) -> list[float]:
+        """d_i(t) of every agent, flat in the order of qfrc_applied[_dadr]."""
+        try:
+            vals = self._dist_values(t)
+            s = sum(vals)
+            if s - s == 0.0:  # all finite (or a finite sum that overflowed: checked below)
+                return vals
+        except (ArithmeticError, ValueError):
+            pass
+        out: list[float] = []  # the slow path: each VectorExpr reports its own failure
+        for expr, slot in zip(self._dist, self.world.agents, strict=True):
+            out += [0.0] * len(slot.dadr) if expr is None else expr.values(t)
+        return out
 
     # -- the loop -----------------------------------------------------------------------
     def _check(self, t: float, U: np.ndarray) -> Divergence | None:
@@ -203,45 +320,70 @@ class Runner:
         T = np.zeros(n_ctrl)
         Q, QD, U, D = (np.zeros((n_ctrl, nA, dim)) for _ in range(4))
         QL, QDL = (np.zeros((n_ctrl, nL, dim)) for _ in range(2))
+        D_flat = D.reshape(n_ctrl, nA * dim)
         frame_dt = 1.0 / L.spec.record.rate_hz
         ft, fx, fq, fl = [], [], [], []
         next_frame = 0.0
-        dist = np.zeros((nA, dim))
         divergence = None
         aborted = None
         steps = 0
         done = 0
+        # Loop invariants: MjData's arrays are views into MuJoCo's memory (valid for the run).
+        qpos, qvel, qfrc, ctrl = d.qpos, d.qvel, d.qfrc_applied, d.ctrl
+        qadr, dadr, act = self._qadr, self._dadr, self._act
+        dadr_flat = dadr.reshape(-1)
+        badqacc = d.warning[_BADQACC]
+        bound = L.spec.divergence.max_abs_state
+        leaders = [(name, traj, li) for li, (name, traj) in enumerate(L.leaders.items())]
+        send = self.network.broadcast_frozen
+        dt_control, dt = self.dt_control, tspec.dt
+        step = mujoco.mj_step
+        control = self._control
+        disturbance = self._disturbance
+        q, qd = qpos[qadr], qvel[dadr]  # the sensed state (fresh copies), also checked below
         t0 = time.perf_counter()
         for k in range(n_ctrl):
-            t = k * self.dt_control
-            ql, qdl = self.broadcast_leaders(t)
-            q, qd = self.sense()
+            t = k * dt_control
+            QL_k, QDL_k = QL[k], QDL[k]
+            for name, traj, li in leaders:
+                msg = self._leader_message(traj, t)
+                send(name, t, msg)
+                QL_k[li] = msg["q"]
+                QDL_k[li] = msg["qd"]
             if record_frames and t >= next_frame - 1e-9:
                 ft.append(t)
                 fx.append(d.xpos.copy())
                 fq.append(d.xquat.copy())
-                fl.append(ql)
+                fl.append(QL_k.copy())
                 next_frame += frame_dt
-            U_k = self.control_step(t)
-            T[k], Q[k], QD[k], U[k], QL[k], QDL[k] = t, q, qd, U_k, ql, qdl
+            U_k = control(t, q, qd)
+            T[k] = t
+            Q[k] = q
+            QD[k] = qd
+            U[k] = U_k
             done = k + 1
-            if not np.all(np.isfinite(U_k)):
+            s = sum(U_k.ravel().tolist())  # finite unless some u is not (or the sum overflows)
+            if s - s != 0.0 and not np.all(np.isfinite(U_k)):
                 divergence = self._check(t, U_k)
                 break
-            d.ctrl[self._act] = U_k
-            for s in range(n_sub):
-                ts = (k * n_sub + s) * tspec.dt
-                for a, expr in enumerate(self._dist):
-                    if expr is not None:
-                        dist[a] = expr.value(ts)
-                d.qfrc_applied[self._dadr] = -dist
-                if s == 0:
-                    D[k] = dist
-                mujoco.mj_step(m, d)
+            ctrl[act] = U_k
+            for sub in range(n_sub):
+                vals = disturbance((k * n_sub + sub) * dt)
+                qfrc[dadr_flat] = [-v for v in vals]
+                if sub == 0:
+                    D_flat[k] = vals
+                step(m, d)
                 steps += 1
-            divergence = self._check(t + self.dt_control, U_k)
-            if divergence is not None:
-                break
+            q, qd = qpos[qadr], qvel[dadr]
+            # fast divergence check (the state is finite and within bound, MuJoCo is happy);
+            # anything else goes to _check, which tells why (or clears a false alarm).
+            x = q.ravel().tolist()
+            x += qd.ravel().tolist()
+            s = sum(x)
+            if badqacc.number > 0 or not (s - s == 0.0 and max(map(abs, x)) <= bound):
+                divergence = self._check(t + dt_control, U_k)
+                if divergence is not None:
+                    break
             if abort is not None:
                 aborted = abort(t, U_k)
                 if aborted is not None:

@@ -379,10 +379,11 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
         except ValidationError as err:
             where = f"controller.per_agent.{i}" if i in ctl.per_agent else "controller.gains"
             raise _first_error(file, err, prefix=where) from None
-    if ctl.type == "rise":
+    if cls.sync_to_one_leader:
         if len(lnames) != 1:
             raise fail(
-                "leaders", f"the rise controller synchronizes to one leader, got {len(lnames)}"
+                "leaders",
+                f"the {ctl.type} controller synchronizes to one leader, got {len(lnames)}",
             )
         try:
             graph.check_assumption_2_5()
@@ -415,10 +416,44 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
     return Loaded(spec, file, plant, params, q0, qd0, leaders, disturbances, graph, gains, windows)
 
 
+# Top-level keys that a child replaces as a whole: gains belong to one controller type.
+REPLACED_WHOLE = frozenset({"controller"})
+
+
+def merge(base: dict[str, Any], over: dict[str, Any], top: bool = True) -> dict[str, Any]:
+    """`over` on top of `base`: mappings merge key by key, anything else (lists too) replaces,
+    and so do the top-level keys in REPLACED_WHOLE."""
+    out = dict(base)
+    for k, v in over.items():
+        nested = isinstance(v, dict) and isinstance(out.get(k), dict)
+        out[k] = merge(out[k], v, top=False) if nested and not (top and k in REPLACED_WHOLE) else v
+    return out
+
+
+def read_scenario(file: Path, _chain: tuple[Path, ...] = ()) -> Any:
+    """The scenario's YAML with `extends: PARENT.yaml` (relative to the file) merged in, so a
+    variant states only what differs from the experiment it refines."""
+    raw = read_yaml(file)
+    if not isinstance(raw, dict) or "extends" not in raw:
+        return raw
+    parent_ref = raw.pop("extends")
+    if not isinstance(parent_ref, str):
+        raise ScenarioError(file, "extends", "must be a path to a scenario file")
+    parent = (file.parent / parent_ref).resolve()
+    if parent in _chain or parent == file.resolve():
+        raise ScenarioError(file, "extends", f"circular: {parent_ref} extends this file again")
+    if not parent.is_file():
+        raise ScenarioError(file, "extends", f"no such scenario file '{parent_ref}'")
+    base = read_scenario(parent, (*_chain, file.resolve()))
+    if not isinstance(base, dict):
+        raise ScenarioError(parent, "", "a scenario file must be a YAML mapping")
+    return merge(base, raw)
+
+
 def load(path: str | Path, seed: int | None = None) -> Loaded:
     """Read, validate and resolve a scenario file; `seed` overrides the file's seed."""
     file = Path(path)
-    spec = parse(read_yaml(file), file)
+    spec = parse(read_scenario(file), file)
     if seed is not None:
         spec = spec.model_copy(update={"seed": int(seed)})
     return resolve(spec, file)

@@ -163,3 +163,35 @@ def test_abort_hook_stops_early_and_is_reported(variant) -> None:
     res = runner.run(record_frames=False, abort=lambda t, U: "late" if t >= 0.25 else None)
     assert res.aborted == "late" and res.divergence is None
     assert abs(res.t[-1] - 0.25) < 1e-9 and len(res.t) == 251
+
+
+def test_extends_merges_parent_and_replaces_controller(tmp_path: Path) -> None:
+    from mjsync.paths import scenarios_dir
+    from mjsync.scenario import load
+
+    child = tmp_path / "child.yaml"
+    child.write_text(
+        f"schema_version: 1\nextends: {scenarios_dir() / 'ch2_sync_rise.yaml'}\nname: child\n"
+        "time: {control_every: 2}\n"
+        "controller: {type: sliding_mode, gains: {alpha: 1, beta: 10, K: 5, beta_s: 1}}\n"
+    )
+    loaded = load(child)
+    assert loaded.spec.name == "child" and loaded.spec.time.control_every == 2
+    assert loaded.spec.time.dt == 0.001  # merged from the parent's time mapping
+    assert loaded.spec.controller.type == "sliding_mode" and "k" not in loaded.spec.controller.gains
+    assert len(loaded.spec.agents) == 4
+
+
+@pytest.mark.parametrize(
+    ("text", "reason"),
+    [
+        ("extends: nope.yaml\n", "extends: no such scenario file 'nope.yaml'"),
+        ("extends: loop.yaml\n", "extends: circular"),
+        ("extends: [1]\n", "extends: must be a path"),
+    ],
+)
+def test_extends_errors(tmp_path: Path, text: str, reason: str) -> None:
+    p = tmp_path / "loop.yaml"
+    p.write_text(text)
+    r = mjsync("validate", str(p))
+    assert r.returncode == 2 and reason in r.stderr, r.stderr

@@ -9,15 +9,30 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from mjsync.controllers import Inbox
+from mjsync.controllers import CONTROLLERS, Inbox
+from mjsync.paths import scenarios_dir
 from mjsync.runner import Runner
 from mjsync.scenario import load
-from tests.conftest import DEFAULT
+
+# One Chapter 2 scenario per control law: every law is held to the same rule.
+LAWS = {
+    "rise": scenarios_dir() / "ch2_sync_rise.yaml",
+    "nn_adaptive": scenarios_dir() / "ch2_sync_nn.yaml",
+    "sliding_mode": scenarios_dir() / "ch2_sync_smc.yaml",
+}
 
 
-def controls_after(perturb: str | None, steps: int = 3, leader_shift: float = 0.0) -> np.ndarray:
+def test_every_law_is_covered() -> None:
+    assert set(LAWS) == set(CONTROLLERS)
+    for law, path in LAWS.items():
+        assert load(path).spec.controller.type == law
+
+
+def controls_after(
+    law: str, perturb: str | None, steps: int = 3, leader_shift: float = 0.0
+) -> np.ndarray:
     """u of every agent at the last of `steps` control steps; one agent's state perturbed."""
-    runner = Runner(load(DEFAULT))
+    runner = Runner(load(LAWS[law]))
     d = runner.world.data
     rng = np.random.default_rng(11)
     d.qpos[:] = rng.uniform(-1, 1, d.qpos.shape)
@@ -43,23 +58,26 @@ AGENTS = ["f1", "f2", "f3", "f4"]
 NEIGHBOURS = {"f1": {"f2", "f3"}, "f2": {"f1", "f3"}, "f3": {"f1", "f2", "f4"}, "f4": {"f3"}}
 
 
+@pytest.mark.parametrize("law", sorted(LAWS))
 @pytest.mark.parametrize("perturbed", AGENTS)
-def test_only_neighbours_and_self_affect_u(perturbed: str) -> None:
-    base, pert = controls_after(None), controls_after(perturbed)
+def test_only_neighbours_and_self_affect_u(law: str, perturbed: str) -> None:
+    base, pert = controls_after(law, None), controls_after(law, perturbed)
     for k, i in enumerate(AGENTS):
         changed = not np.array_equal(base[k], pert[k])
         expect = perturbed == i or perturbed in NEIGHBOURS[i]
         assert changed == expect, f"u_{i} {'changed' if changed else 'unchanged'} by {perturbed}"
 
 
-def test_leader_affects_only_pinned_follower() -> None:
-    base, pert = controls_after(None), controls_after(None, leader_shift=0.1)
+@pytest.mark.parametrize("law", sorted(LAWS))
+def test_leader_affects_only_pinned_follower(law: str) -> None:
+    base, pert = controls_after(law, None), controls_after(law, None, leader_shift=0.1)
     changed = [not np.array_equal(base[k], pert[k]) for k in range(4)]
     assert changed == [True, False, False, False]
 
 
-def test_inbox_holds_only_neighbours() -> None:
-    runner = Runner(load(DEFAULT))
+@pytest.mark.parametrize("law", sorted(LAWS))
+def test_inbox_holds_only_neighbours(law: str) -> None:
+    runner = Runner(load(LAWS[law]))
     seen: dict[str, Inbox] = {}
     for name, ctrl in runner.controllers.items():
         original = ctrl.control
@@ -75,5 +93,5 @@ def test_inbox_holds_only_neighbours() -> None:
         assert set(inbox.neighbours) == NEIGHBOURS[i]
         assert set(inbox.leaders) == ({"L"} if i == "f1" else set())
         for fields in inbox.neighbours.values():
-            assert set(fields) == {"q", "qd", "chi_sgn_e2"}
+            assert set(fields) == {"q", "qd", *CONTROLLERS[law].publishes}
             assert not next(iter(fields.values())).flags.writeable
