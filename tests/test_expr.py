@@ -321,6 +321,11 @@ def _check_fd(e: Expr, t: float, *, guard: bool) -> None:
 @settings(max_examples=200, deadline=None)
 @given(text=st.sampled_from(list(SEED)), t=st.floats(-100.0, 100.0))
 def test_seed_fd(text: str, t: float) -> None:
+    if text.startswith("atan2("):
+        # atan2(5 cos wt, -10 sin wt) jumps by 2 pi where its first argument crosses 0 with the
+        # second negative (t = 10 + 40 n): a branch cut, where finite differences are no
+        # derivative. Stay 1e-2 s away from it.
+        assume(abs((t - 10.0 + 20.0) % 40.0 - 20.0) > 1e-2)
     _check_fd(parse(text), t, guard=False)
 
 

@@ -16,6 +16,7 @@ import pytest
 import yaml
 
 from mjsync.cli import main
+from mjsync.paths import scenarios_dir
 from mjsync.scenario import ScenarioError
 from mjsync.sweep import Sweep, load_sweep, run_sweep, sample_gains
 from mjsync.sweep.spec import grid_points
@@ -345,3 +346,15 @@ def test_one_sweep_per_folder_and_no_folder_left_by_a_failed_start(
     with pytest.raises(SweepUsageError, match=r'pip install "mjsync\[ray\]"'):
         run(sw, fresh, backend="ray")
     assert not fresh.exists()
+
+
+SWEEP_FILES = sorted((scenarios_dir() / "sweeps").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("path", SWEEP_FILES, ids=lambda p: p.stem)
+def test_packaged_sweep_files_load(path: Path) -> None:
+    """Every shipped sweep file is valid against its base scenario's controller, follows the
+    seed's protocol (10,000 samples, cost J, the [500, 150] N m effort bound)."""
+    sweep = load_sweep(path)
+    assert sweep.spec.budget == 10000 and sweep.spec.cost == "J"
+    assert [(c.metric, c.max) for c in sweep.spec.constraints] == [("max_abs_u", [500.0, 150.0])]

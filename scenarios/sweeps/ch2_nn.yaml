@@ -1,0 +1,30 @@
+# Gain tuning of the NN-adaptive comparison law after [1] (mjsync/controllers/nn_adaptive.py, a
+# reconstruction) on the Sec. 2.4 experiment (../ch2_sync_nn.yaml) by the seed's protocol
+# (Klotz 2015, Sec. 2.4): 10,000 random samples; reject unless |u| <= [500, 150] N m entry-wise
+# for t in [0.2, 10] s; minimize J (2-37) over [2, 10] s.
+#   mjsync sweep scenarios/sweeps/ch2_nn.yaml --budget 20
+schema_version: 1
+name: ch2_nn
+description: >
+  Seed Sec. 2.4 gain tuning of the NN-adaptive law (after [1]): random search over lambda, c,
+  F, kappa, hidden units; cost J on [2, 10] s; effort bound |u| <= [500, 150] N m on [0.2, 10] s.
+base: ../ch2_sync_nn.yaml
+seed: 2015
+sampler: random
+budget: 10000
+gains:
+  # lambda of r = e' + lambda e: the facts' typical 5-10, widened to 20 (lambda = 15 beat 10
+  # in the hand tuning), log-uniform.
+  lam: {low: 5, high: 20, scale: log}
+  # c, the gain on r: the facts' typical range is 20-100, but c above ~52 oscillates at the
+  # 1 ms control step on f1 (velocity feedback c (d_1 + b_1) = 6 c against the arm's smallest
+  # inertia; c = 55 diverged at t = 0.04 s). The top is kept at 60 so that the edge is sampled.
+  c: {low: 10, high: 60, scale: linear}
+  # F, the adaptation gain (typical 10-50), and kappa, the sigma-modification (0.01-0.1).
+  F: {low: 10, high: 50, scale: log}
+  kappa: {low: 0.01, high: 0.1, scale: log}
+  # hidden units (the facts: 6-10)
+  hidden: {values: [6, 8, 10]}
+cost: J
+constraints:
+  - {metric: max_abs_u, max: [500, 150]}
