@@ -147,18 +147,7 @@ class Context:
         """Run sample `sid`; never raises (an exception becomes status "error")."""
         t0, c0 = time.perf_counter(), time.process_time()
         cfg = self.config
-        rec: dict[str, Any] = {
-            "id": sid,
-            "gains": gains,
-            "status": "error",
-            "metrics": None,
-            "feasible": False,
-            "cost": None,
-            "wall_s": 0.0,
-            "cpu_s": 0.0,
-            "reason": None,
-            "steps": None,
-        }
+        rec = error_record(sid, gains, None)
         try:
             loaded = self.with_gains(gains)
             result = Runner(loaded).run(record_frames=False, abort=self.abort)
@@ -239,8 +228,9 @@ def run_config_task(config: EvalConfig, sid: int, gains: dict[str, float]) -> di
     return context(config).evaluate(sid, gains)
 
 
-def error_record(sid: int, gains: dict[str, float], reason: str) -> dict[str, Any]:
-    """The record of a sample whose evaluation could not even report back (a worker died)."""
+def error_record(sid: int, gains: dict[str, float], reason: str | None) -> dict[str, Any]:
+    """The record of a sample whose evaluation could not even report back (a worker died);
+    also the starting record of every evaluation (status "error" until it completes)."""
     return {
         "id": sid,
         "gains": gains,
@@ -250,6 +240,6 @@ def error_record(sid: int, gains: dict[str, float], reason: str) -> dict[str, An
         "cost": None,
         "wall_s": 0.0,
         "cpu_s": 0.0,
-        "reason": reason.replace("\n", " "),
+        "reason": None if reason is None else reason.replace("\n", " "),
         "steps": None,
     }
