@@ -1,4 +1,4 @@
-"""The `mjsync` command: run | check | validate | view | sweep.
+"""The `mjsync` command: run | check | validate | view | sweep | report.
 
 Exit codes: 0 success, 1 a check failed or the simulation diverged, 2 bad input (one line on
 stderr naming the file, the key path and the reason; no traceback).
@@ -168,6 +168,22 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_report(args: argparse.Namespace) -> int:
+    """Rerun a chapter of the seed and write OUT/<chapter>.md and its figures; exit 2 (one line
+    naming the known chapters) for an unknown chapter."""
+    from mjsync import report
+
+    try:
+        chapter = report.get_chapter(args.chapter)
+    except report.UnknownChapter as e:
+        print(f"error: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    built = chapter.build(Path(args.out), Path(args.sweeps))
+    for line in built.lines:
+        print(line)
+    return EXIT_OK
+
+
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="mjsync", description="MuJoCo benchmark for decentralized control (Klotz 2015)."
@@ -206,6 +222,18 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--out", help="output folder (default runs/sweeps/<name>)")
     s.add_argument("--resume", action="store_true", help="continue the sweep in --out")
     s.set_defaults(fn=cmd_sweep)
+    rp = sub.add_parser(
+        "report",
+        help="rerun a chapter of the seed, write OUT/<chapter>.md with figures (e.g. ch2)",
+    )
+    rp.add_argument("chapter", help="chapter to report (known: ch2)")
+    rp.add_argument("--out", default="reports", help="output folder (default reports/)")
+    rp.add_argument(
+        "--sweeps",
+        default=str(Path("reports") / "sweeps"),
+        help="where the gain sweeps' folders are read from (default reports/sweeps/)",
+    )
+    rp.set_defaults(fn=cmd_report)
     return p
 
 

@@ -1,0 +1,68 @@
+"""`mjsync report CHAPTER`: rerun a chapter's simulation study of the seed (Klotz 2015) and
+write its comparison with the seed: `OUT/<chapter>.md` and the figures under `OUT/<chapter>/`.
+
+    analysis.py  the numbers (chattering, residual error, settling, rankings): plain functions
+    sweeps.py    what a gain sweep's folder says so far (read only)
+    plots.py     stacked-panel figures (matplotlib, Agg, headless)
+    ch2.py       Chapter 2, Sec. 2.4: Table 2-2 and Figs. 2-2 .. 2-5
+
+A chapter is an entry of `CHAPTERS`: its name, a title and the module whose
+`build(out, sweeps) -> Built` writes it. A later chapter adds a module and one entry; the
+modules are imported only when their chapter is built (matplotlib stays out of other commands).
+"""
+
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+
+@dataclass(frozen=True)
+class Built:
+    """What a chapter's build wrote, and the lines the command prints."""
+
+    files: list[Path]
+    lines: list[str] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class Chapter:
+    name: str
+    title: str
+    module: str  # defines build(out: Path, sweeps: Path) -> Built
+
+    def build(self, out: Path, sweeps: Path) -> Built:
+        return importlib.import_module(self.module).build(out, sweeps)
+
+
+CHAPTERS: dict[str, Chapter] = {
+    c.name: c
+    for c in (
+        Chapter(
+            "ch2",
+            "Chapter 2, Sec. 2.4: decentralized RISE vs. NN-adaptive [1] and sliding mode "
+            "[2, Sec. IV] (Table 2-2, Figs. 2-2 to 2-5)",
+            "mjsync.report.ch2",
+        ),
+    )
+}
+
+
+class UnknownChapter(ValueError):
+    pass
+
+
+def get_chapter(name: str) -> Chapter:
+    """The registered chapter `name`; UnknownChapter (naming the known ones) otherwise."""
+    try:
+        return CHAPTERS[name]
+    except KeyError:
+        raise UnknownChapter(
+            f"unknown chapter {name!r} (known: {', '.join(sorted(CHAPTERS))})"
+        ) from None
+
+
+def generate(name: str, out: Path, sweeps: Path) -> Built:
+    """Build chapter `name` into `out`, reading gain sweeps from `sweeps/<sweep name>/`."""
+    return get_chapter(name).build(out, sweeps)
