@@ -358,3 +358,27 @@ def test_packaged_sweep_files_load(path: Path) -> None:
     sweep = load_sweep(path)
     assert sweep.spec.budget == 10000 and sweep.spec.cost == "J"
     assert [(c.metric, c.max) for c in sweep.spec.constraints] == [("max_abs_u", [500.0, 150.0])]
+
+
+TUNED = scenarios_dir() / "ch2_sync_rise_tuned.yaml"
+RISE_RESULTS = (
+    Path(__file__).resolve().parents[1] / "reports" / "sweeps" / "ch2_rise" / "results.jsonl"
+)
+
+
+@pytest.mark.skipif(not TUNED.exists(), reason="no tuned RISE scenario yet")
+def test_tuned_scenario_reproduces_its_sweep_record() -> None:
+    """The committed tuned scenario is the sweep's record, bit for bit: running it gives the
+    J and efforts the sweep wrote for the sample with the same gains."""
+    from mjsync.job import run
+    from mjsync.scenario import load
+
+    loaded = load(TUNED)
+    gains = loaded.spec.controller.gains
+    records = [json.loads(ln) for ln in RISE_RESULTS.read_text().splitlines() if ln.endswith("}")]
+    (rec,) = [r for r in records if r["gains"] == gains]
+    values = run(loaded, out=None, record=False).values
+    assert rec["feasible"] and values["J"] == rec["metrics"]["J"]
+    assert values["max_abs_u"] == rec["metrics"]["max_abs_u"]
+    feasible = [r["cost"] for r in records if r["feasible"]]
+    assert rec["cost"] == min(feasible)  # it is the best feasible sample of the committed file
