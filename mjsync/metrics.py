@@ -21,11 +21,11 @@ import numpy as np
 from mjsync.runner import Result
 from mjsync.scenario import CheckSpec
 
-_EPS = 1e-9
+WINDOW_EPS = 1e-9
 
 
 def window_mask(t: np.ndarray, window: tuple[float, float]) -> np.ndarray:
-    return (t >= window[0] - _EPS) & (t <= window[1] + _EPS)
+    return (t >= window[0] - WINDOW_EPS) & (t <= window[1] + WINDOW_EPS)
 
 
 def J(result: Result, window: tuple[float, float]) -> float:

@@ -229,7 +229,7 @@ def key_path(loc: tuple[Any, ...]) -> str:
     return out
 
 
-def _first_error(file: Path, err: ValidationError, prefix: str = "") -> ScenarioError:
+def first_error(file: Path, err: ValidationError, prefix: str = "") -> ScenarioError:
     e = err.errors()[0]
     loc = tuple(
         p for p in e["loc"] if not (isinstance(p, str) and p.startswith(("tuple[", "function-")))
@@ -262,7 +262,7 @@ def parse(raw: Any, file: Path) -> Scenario:
     try:
         return Scenario.model_validate(raw)
     except ValidationError as err:
-        raise _first_error(file, err) from None
+        raise first_error(file, err) from None
 
 
 def default_windows(duration: float) -> dict[str, tuple[float, float]]:
@@ -310,7 +310,7 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
         try:
             params[a.name] = plant.parse_params(a.params)
         except ValidationError as err:
-            raise _first_error(file, err, prefix=f"agents[{k}].params") from None
+            raise first_error(file, err, prefix=f"agents[{k}].params") from None
         try:
             plant.spec(params[a.name])  # realizability (e.g. positive inertias)
         except ValueError as e:
@@ -378,7 +378,7 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
             gains[i] = cls.GainsModel.model_validate(raw)
         except ValidationError as err:
             where = f"controller.per_agent.{i}" if i in ctl.per_agent else "controller.gains"
-            raise _first_error(file, err, prefix=where) from None
+            raise first_error(file, err, prefix=where) from None
     if cls.sync_to_one_leader:
         if len(lnames) != 1:
             raise fail(

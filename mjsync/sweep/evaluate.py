@@ -20,7 +20,6 @@ sample it evaluates.
 from __future__ import annotations
 
 import dataclasses
-import math
 import os
 import signal
 import threading
@@ -33,6 +32,7 @@ import numpy as np
 
 from mjsync import metrics as met
 from mjsync.controllers import CONTROLLERS, Gains
+from mjsync.outputs import json_safe
 from mjsync.runner import Runner
 from mjsync.scenario import CheckSpec, Loaded, parse, resolve
 
@@ -52,19 +52,6 @@ class EvalConfig:
     constraints: tuple[CheckSpec, ...]
 
 
-def clean(x: Any) -> Any:
-    """JSON-safe: NaN/inf -> None, numpy scalars -> Python."""
-    if isinstance(x, dict):
-        return {k: clean(v) for k, v in x.items()}
-    if isinstance(x, list | tuple):
-        return [clean(v) for v in x]
-    if isinstance(x, np.generic):
-        x = x.item()
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    return x
-
-
 def _fmt(v: float | list[float]) -> str:
     if isinstance(v, list):
         return "[" + ", ".join(f"{x:.4g}" for x in v) + "]"
@@ -78,7 +65,7 @@ def make_abort(
 
     It fires at a control step inside the metric's window (`metrics.window_mask`) whose u makes
     the metric exceed its bound, which is exactly when the full run's metric would fail."""
-    eps = getattr(met, "_EPS", 1e-9)  # the closed-window tolerance of metrics.window_mask
+    eps = met.WINDOW_EPS  # the closed-window tolerance of metrics.window_mask
     tests: list[tuple[float, float, Callable[[np.ndarray], str | None]]] = []
     m = len(coords)
     for c in constraints:
@@ -153,9 +140,9 @@ class Context:
             result = Runner(loaded).run(record_frames=False, abort=self.abort)
             values = met.compute(result, loaded.windows)
             cost = values[cfg.cost]
-            rec["metrics"] = clean(values)
+            rec["metrics"] = json_safe(values)
             rec["steps"] = result.steps
-            rec["cost"] = clean(float(cost))  # type: ignore[arg-type]
+            rec["cost"] = json_safe(float(cost))  # type: ignore[arg-type]
             failed = [met.evaluate(c, values) for c in cfg.constraints]
             failed = [c for c in failed if not c.passed]
             if result.divergence is not None:

@@ -47,7 +47,7 @@ from mjsync.scenario import (
     Loaded,
     ScenarioError,
     Strict,
-    _first_error,
+    first_error,
     load,
     read_yaml,
 )
@@ -283,7 +283,7 @@ def parse_sweep(raw: Any, file: Path) -> SweepSpec:
     try:
         return SweepSpec.model_validate(raw)
     except ValidationError as err:
-        raise _first_error(file, err) from None
+        raise first_error(file, err) from None
 
 
 def load_sweep(path: str | Path, budget: int | None = None) -> Sweep:
