@@ -113,6 +113,11 @@ def make_inbox(
     return ib
 
 
+def sign(x: float) -> float:
+    """np.sign of one float: 1, -1, 0 for either zero, nan for nan."""
+    return 1.0 if x > 0.0 else (-1.0 if x < 0.0 else (0.0 if x == 0.0 else x))
+
+
 def _is_vector(x: object) -> bool:
     return type(x) is np.ndarray and x.ndim == 1 and x.dtype == np.float64  # type: ignore[union-attr]
 

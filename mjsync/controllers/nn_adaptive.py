@@ -18,12 +18,15 @@ direction of c r_i); the facts write it as an optional term whose sign they leav
 
 from __future__ import annotations
 
+import math
+from math import fsum
+from operator import mul
 from typing import ClassVar, Literal
 
 import numpy as np
 from pydantic import Field
 
-from mjsync.controllers.base import Controller, Gains, Inbox, consensus_error
+from mjsync.controllers.base import Controller, Gains, Inbox, consensus_terms_pair
 
 
 class NNGains(Gains):
@@ -48,26 +51,51 @@ class NNAdaptive(Controller):
         assert isinstance(gains, NNGains)
         n_in = 1 + 4 * m  # V: drawn once from this agent's seeded stream
         self.V = rng.uniform(-gains.v_scale, gains.v_scale, (n_in, gains.hidden)) / np.sqrt(n_in)
-        self.W = np.zeros((gains.hidden, m))
+        self.V.setflags(write=False)
+        # Speed: V^T x is one numpy product; the rest of the law runs in plain float
+        # arithmetic on lists (a plant has a handful of coordinates and 6-10 hidden units, where
+        # numpy's per-call overhead would dominate), its inner products by math.fsum (exactly
+        # rounded: the same bits on every Python version).
+        self._W_cols = [[0.0] * gains.hidden for _ in range(m)]  # W as [m][hidden]
+        self._act = math.tanh if gains.activation == "tanh" else _sigmoid
 
-    def phi(self, x: np.ndarray) -> np.ndarray:
-        z = x @ self.V
-        if self.gains.activation == "tanh":  # type: ignore[attr-defined]
-            return np.tanh(z)
-        return 1.0 / (1.0 + np.exp(-z))
+    @property
+    def W(self) -> np.ndarray:
+        """The output-layer weights W_i, shape (hidden, m)."""
+        return np.array(self._W_cols).T
+
+    def phi(self, x: list[float]) -> list[float]:
+        """act(V^T x) of the input vector x = [1, q, q', e, e']."""
+        z = _array(x) @ self.V
+        if self._act is math.tanh:
+            return _tanh(z).tolist()
+        return [_sigmoid(zh) for zh in z.tolist()]
 
     def control(self, inbox: Inbox) -> np.ndarray:
         g = self.gains
         assert isinstance(g, NNGains)
-        e = consensus_error(inbox, "q", inbox.q)
-        ed = consensus_error(inbox, "qd", inbox.qd)
-        r = ed + g.lam * e
-        x = np.concatenate(([1.0], inbox.q, inbox.qd, e, ed))
-        ph = self.phi(x)
-        u = g.c * r + self.W.T @ ph
+        q, qd = inbox.q.tolist(), inbox.qd.tolist()
+        e, ed = consensus_terms_pair(inbox, "q", q, "qd", qd)
+        lam, c = g.lam, g.c
+        r = [y + lam * x for y, x in zip(ed, e, strict=True)]
+        ph = self.phi([1.0, *q, *qd, *e, *ed])
+        W_cols = self._W_cols
+        u = [c * rj + fsum(map(mul, w, ph)) for rj, w in zip(r, W_cols, strict=True)]
         if g.k_z > 0:
-            u = u + g.k_z * (np.linalg.norm(self.W) + g.W_B) * r
-        weight = sum(inbox.a.values()) + sum(inbox.b.values())
-        W_dot = g.F * np.outer(ph, r) * weight - g.kappa * g.F * self.W
-        self.W = self.W + inbox.dt * W_dot
-        return u
+            robust = g.k_z * (math.sqrt(fsum(w * w for col in W_cols for w in col)) + g.W_B)
+            u = [uj + robust * rj for uj, rj in zip(u, r, strict=True)]
+        # W' = F phi r^T (d_i + b_i) - kappa F W, one forward-Euler step
+        Fw = g.F * (sum(inbox.a.values()) + sum(inbox.b.values()))
+        kF, dt = g.kappa * g.F, inbox.dt
+        self._W_cols = [
+            [w + dt * (Fw * p * rj - kF * w) for w, p in zip(col, ph, strict=True)]
+            for rj, col in zip(r, W_cols, strict=True)
+        ]
+        return np.array(u)
+
+
+_array, _tanh = np.array, np.tanh
+
+
+def _sigmoid(z: float) -> float:
+    return 1.0 / (1.0 + math.exp(-z)) if z >= 0.0 else math.exp(z) / (1.0 + math.exp(z))

@@ -25,6 +25,7 @@ from mjsync.controllers.base import (
     Inbox,
     consensus_terms_pair,
     neighbour_terms,
+    sign,
 )
 
 
@@ -79,10 +80,10 @@ class Rise(Controller):
             (x0, x1), (y0, y1) = e1, e1d
             e20, e21 = y0 + alpha1 * x0, y1 + alpha1 * x1
             e2 = [e20, e21]
-            own = [chi * _sign(e20), chi * _sign(e21)]
+            own = [chi * sign(e20), chi * sign(e21)]
         else:
             e2 = [xd + alpha1 * x for xd, x in zip(e1d, e1, strict=True)]
-            own = [chi * _sign(x) for x in e2]
+            own = [chi * sign(x) for x in e2]
         self._e2, self._own = e2, own
         return {"chi_sgn_e2": own}  # the network sends a read-only array copy
 
@@ -108,8 +109,3 @@ class Rise(Controller):
             for n, x, o, s in zip(nu, e2, own, nb, strict=True)
         ]
         return np.array(u)
-
-
-def _sign(x: float) -> float:
-    """np.sign of one float: 1, -1, 0 for either zero, nan for nan."""
-    return 1.0 if x > 0.0 else (-1.0 if x < 0.0 else (0.0 if x == 0.0 else x))

@@ -25,8 +25,9 @@ from mjsync.controllers.base import (
     Controller,
     Gains,
     Inbox,
-    consensus_error,
-    neighbour_sum,
+    consensus_terms,
+    neighbour_terms,
+    sign,
 )
 
 
@@ -45,20 +46,31 @@ class SlidingMode(Controller):
 
     def __init__(self, agent: str, gains: Gains, m: int, rng: np.random.Generator) -> None:
         super().__init__(agent, gains, m, rng)
-        self.v = np.zeros(m)
+        # plain float arithmetic on lists, element by element as the vector form (bit-identical
+        # to it): for a handful of coordinates numpy's per-call overhead would dominate
+        self._v = [0.0] * m
 
-    def publish(self, inbox: Inbox) -> dict[str, np.ndarray]:
-        return {"v": self.v}
+    @property
+    def v(self) -> np.ndarray:
+        """The leader-velocity estimate v_i."""
+        return np.array(self._v)
+
+    def publish(self, inbox: Inbox) -> dict[str, list[float]]:
+        return {"v": self._v}  # the network sends a read-only array copy
 
     def control(self, inbox: Inbox) -> np.ndarray:
         g = self.gains
         assert isinstance(g, SlidingModeGains)
+        v = self._v
         # sum_j a_ij (v_i - v_j) + b_i (v_i - q_L'): the leader's velocity stands for its v
-        mismatch = neighbour_sum(inbox, "v", self.v)
+        mismatch = neighbour_terms(inbox, "v", v)
         for leader, b in inbox.b.items():
-            mismatch = mismatch + b * (self.v - inbox.leaders[leader]["qd"])
-        e = consensus_error(inbox, "q", inbox.q)
-        s = inbox.qd - (self.v + g.alpha * e)
-        u = -g.K * s - g.beta_s * np.sign(s)
-        self.v = self.v - inbox.dt * g.beta * np.sign(mismatch)
-        return u
+            qd_l = inbox.leaders[leader]["qd"].tolist()
+            mismatch = [x + b * (vc - y) for x, vc, y in zip(mismatch, v, qd_l, strict=True)]
+        e = consensus_terms(inbox, "q", inbox.q.tolist())
+        alpha, K, beta_s = g.alpha, g.K, g.beta_s
+        s = [y - (vc + alpha * x) for y, vc, x in zip(inbox.qd.tolist(), v, e, strict=True)]
+        u = [-K * x - beta_s * sign(x) for x in s]
+        step = inbox.dt * g.beta
+        self._v = [vc - step * sign(x) for vc, x in zip(v, mismatch, strict=True)]
+        return np.array(u)

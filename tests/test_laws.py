@@ -1,0 +1,152 @@
+"""Each control law against its equations written in vector form.
+
+The controllers evaluate their laws in plain float arithmetic for speed (`controllers.base`). Here
+the equations of each module's docstring are written once more, directly as numpy vectors, and
+fed the same random inboxes (neighbours, a pinned leader, round-1 fields) for several control
+steps: RISE and sliding mode must agree bit for bit (same operations, same order), the NN law to
+rounding (its inner products are exactly rounded sums, numpy's are not).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+import pytest
+
+from mjsync.controllers import CONTROLLERS
+from mjsync.controllers.base import make_inbox
+from mjsync.rng import stream
+
+STEPS = 6
+DT = 1e-3
+A = {"j1": 1.0, "j2": 0.5}  # two neighbours
+B = {"L": 4.0}  # one pinned leader
+
+
+def inboxes(m: int, seed: int, extra: str | None = None):
+    """Random inbox pairs (round 0, round 1) for STEPS steps; round 1 adds neighbours' `extra`."""
+    rng = np.random.default_rng(seed)
+    for k in range(STEPS):
+        q, qd = rng.uniform(-1, 1, m), rng.uniform(-1, 1, m)
+        nb = {j: {"q": rng.uniform(-1, 1, m), "qd": rng.uniform(-1, 1, m)} for j in A}
+        ld = {"L": {f: rng.uniform(-1, 1, m) for f in ("q", "qd", "qdd")}}
+        ib0 = make_inbox(k * DT, DT, q, qd, nb, A, ld, B)
+        nb1 = {j: {**f, extra: rng.uniform(-2, 2, m)} for j, f in nb.items()} if extra else nb
+        yield ib0, make_inbox(k * DT, DT, q, qd, nb1, A, ld, B)
+
+
+def consensus(ib, field: str) -> np.ndarray:
+    e = np.zeros_like(ib.q)
+    for j, a in ib.a.items():
+        e += a * (ib.neighbours[j][field] - (ib.q if field == "q" else ib.qd))
+    for leader, b in ib.b.items():
+        e += b * (ib.leaders[leader][field] - (ib.q if field == "q" else ib.qd))
+    return e
+
+
+def rise_reference(gains: dict, m: int) -> Callable:
+    """(2-5), (2-6), (2-13), (2-14) as vectors."""
+    k, a1, a2, chi = gains["k"], gains["alpha1"], gains["alpha2"], gains["chi"]
+    nu, e2_0 = np.zeros(m), None
+
+    def step(ib0, ib1) -> tuple[np.ndarray, np.ndarray]:
+        nonlocal nu, e2_0
+        e2 = consensus(ib0, "qd") + a1 * consensus(ib0, "q")
+        own = chi * np.sign(e2)
+        if e2_0 is None:
+            e2_0 = e2
+        nb = np.zeros(m)
+        for j, a in ib1.a.items():
+            nb += a * (own - ib1.neighbours[j]["chi_sgn_e2"])
+        u = (k + 1) * (e2 - e2_0) + nu
+        nu = nu + ib1.dt * ((k + 1) * a2 * e2 + sum(ib1.b.values()) * own + nb)
+        return own, u
+
+    return step
+
+
+def smc_reference(gains: dict, m: int) -> Callable:
+    """The sliding-mode reconstruction of shared/facts/baselines.md as vectors."""
+    alpha, beta, K, beta_s = gains["alpha"], gains["beta"], gains["K"], gains["beta_s"]
+    v = np.zeros(m)
+
+    def step(ib0, ib1) -> tuple[np.ndarray, np.ndarray]:
+        nonlocal v
+        own = v.copy()
+        mismatch = np.zeros(m)
+        for j, a in ib1.a.items():
+            mismatch += a * (v - ib1.neighbours[j]["v"])
+        for leader, b in ib1.b.items():
+            mismatch = mismatch + b * (v - ib1.leaders[leader]["qd"])
+        s = ib1.qd - (v + alpha * consensus(ib1, "q"))
+        u = -K * s - beta_s * np.sign(s)
+        v = v - ib1.dt * beta * np.sign(mismatch)
+        return own, u
+
+    return step
+
+
+def nn_reference(gains: dict, m: int, V: np.ndarray) -> Callable:
+    """The NN-adaptive reconstruction of shared/facts/baselines.md as vectors (tanh)."""
+    W = np.zeros((V.shape[1], m))
+
+    def step(ib0, ib1) -> tuple[None, np.ndarray]:
+        nonlocal W
+        e, ed = consensus(ib1, "q"), consensus(ib1, "qd")
+        r = ed + gains["lam"] * e
+        ph = np.tanh(np.concatenate(([1.0], ib1.q, ib1.qd, e, ed)) @ V)
+        u = gains["c"] * r + W.T @ ph
+        weight = sum(ib1.a.values()) + sum(ib1.b.values())
+        W = W + ib1.dt * (gains["F"] * np.outer(ph, r) * weight - gains["kappa"] * gains["F"] * W)
+        return None, u
+
+    return step
+
+
+CASES = {
+    "rise": ({"k": 50.0, "alpha1": 6.0, "alpha2": 10.0, "chi": 200.0}, "chi_sgn_e2"),
+    "sliding_mode": ({"alpha": 10.0, "beta": 12.0, "K": 100.0, "beta_s": 40.0}, "v"),
+    "nn_adaptive": ({"lam": 15.0, "c": 50.0, "F": 50.0, "kappa": 0.01, "hidden": 8}, None),
+}
+
+
+def test_every_law_has_a_reference() -> None:
+    assert set(CASES) == set(CONTROLLERS)
+
+
+@pytest.mark.parametrize("m", [2, 3])
+@pytest.mark.parametrize("law", sorted(CASES))
+def test_law_matches_its_vector_equations(law: str, m: int) -> None:
+    gains, extra = CASES[law]
+    cls = CONTROLLERS[law]
+    ctrl = cls("i", cls.GainsModel.model_validate(gains), m, stream(7, "controller", "i"))
+    if law == "rise":
+        ref = rise_reference(gains, m)
+    elif law == "sliding_mode":
+        ref = smc_reference(gains, m)
+    else:
+        ref = nn_reference(gains, m, ctrl.V)  # V is the controller's own seeded draw
+    for ib0, ib1 in inboxes(m, seed=m, extra=extra):
+        published = ctrl.publish(ib0)
+        want_pub, want_u = ref(ib0, ib1)
+        if extra is not None:
+            assert np.array_equal(np.asarray(published[extra]), want_pub)
+        u = ctrl.control(ib1)
+        assert u.shape == (m,)
+        if law == "nn_adaptive":
+            np.testing.assert_allclose(u, want_u, rtol=1e-12, atol=1e-12)
+        else:
+            assert np.array_equal(u, want_u), (u, want_u)
+
+
+def test_nn_weights_adapt_and_stay_read_only_v() -> None:
+    """W moves away from 0 under a nonzero error; the random first layer V is fixed."""
+    gains, _ = CASES["nn_adaptive"]
+    cls = CONTROLLERS["nn_adaptive"]
+    ctrl = cls("i", cls.GainsModel.model_validate(gains), 2, stream(7, "controller", "i"))
+    V0 = ctrl.V.copy()
+    for _, ib1 in inboxes(2, seed=5):
+        ctrl.control(ib1)
+    assert np.abs(ctrl.W).max() > 0
+    assert np.array_equal(ctrl.V, V0) and not ctrl.V.flags.writeable
