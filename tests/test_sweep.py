@@ -349,36 +349,55 @@ def test_one_sweep_per_folder_and_no_folder_left_by_a_failed_start(
 
 
 SWEEP_FILES = sorted((scenarios_dir() / "sweeps").glob("*.yaml"))
+# the seed's protocol: one 10,000-sample random sweep per Table 2-2 law
+PROTOCOL = {"ch2_rise", "ch2_nn", "ch2_smc"}
+
+
+def test_every_table_2_2_law_has_a_protocol_sweep() -> None:
+    assert {p.stem for p in SWEEP_FILES} >= PROTOCOL
 
 
 @pytest.mark.parametrize("path", SWEEP_FILES, ids=lambda p: p.stem)
 def test_packaged_sweep_files_load(path: Path) -> None:
-    """Every shipped sweep file is valid against its base scenario's controller, follows the
-    seed's protocol (10,000 samples, cost J, the [500, 150] N m effort bound)."""
+    """Every shipped sweep file is valid against its base scenario's controller; the protocol
+    sweeps follow the seed's (10,000 random samples, cost J, the [500, 150] N m effort bound),
+    the others (probes) at least its cost and bound."""
     sweep = load_sweep(path)
-    assert sweep.spec.budget == 10000 and sweep.spec.cost == "J"
+    assert sweep.spec.cost == "J"
     assert [(c.metric, c.max) for c in sweep.spec.constraints] == [("max_abs_u", [500.0, 150.0])]
+    if path.stem in PROTOCOL:
+        assert sweep.spec.budget == 10000 and sweep.spec.sampler == "random"
 
 
-TUNED = scenarios_dir() / "ch2_sync_rise_tuned.yaml"
-RISE_RESULTS = (
-    Path(__file__).resolve().parents[1] / "reports" / "sweeps" / "ch2_rise" / "results.jsonl"
-)
+REPORTS = Path(__file__).resolve().parents[1] / "reports" / "sweeps"
+# tuned scenario -> the sweep whose best feasible sample it carries
+TUNED = {
+    "ch2_sync_rise_tuned": "ch2_rise",
+    "ch2_sync_smc_tuned": "ch2_smc",
+    "ch2_sync_nn_tuned": "ch2_nn",
+}
 
 
-@pytest.mark.skipif(not TUNED.exists(), reason="no tuned RISE scenario yet")
-def test_tuned_scenario_reproduces_its_sweep_record() -> None:
-    """The committed tuned scenario is the sweep's record, bit for bit: running it gives the
-    J and efforts the sweep wrote for the sample with the same gains."""
+@pytest.mark.parametrize("name", sorted(TUNED))
+def test_tuned_scenario_reproduces_its_sweep_record(name: str) -> None:
+    """A committed tuned scenario is its sweep's record, bit for bit: running it gives the J
+    and efforts the sweep wrote for the sample with the same gains, and that sample is the best
+    feasible one of the committed results file (a resumed sweep that finds a better one fails
+    this until the scenario is updated)."""
     from mjsync.job import run
     from mjsync.scenario import load
 
-    loaded = load(TUNED)
+    path = scenarios_dir() / f"{name}.yaml"
+    if not path.exists():
+        pytest.skip(f"no {name}.yaml yet (its sweep {TUNED[name]} has not run far enough)")
+    loaded = load(path)
     gains = loaded.spec.controller.gains
-    records = [json.loads(ln) for ln in RISE_RESULTS.read_text().splitlines() if ln.endswith("}")]
+    results = (REPORTS / TUNED[name] / "results.jsonl").read_text().splitlines()
+    records = [json.loads(ln) for ln in results if ln.endswith("}")]
     (rec,) = [r for r in records if r["gains"] == gains]
     values = run(loaded, out=None, record=False).values
     assert rec["feasible"] and values["J"] == rec["metrics"]["J"]
     assert values["max_abs_u"] == rec["metrics"]["max_abs_u"]
     feasible = [r["cost"] for r in records if r["feasible"]]
-    assert rec["cost"] == min(feasible)  # it is the best feasible sample of the committed file
+    assert rec["cost"] == min(feasible)
+    assert f"#{rec['id']}" in path.read_text()  # the file names the sample it comes from

@@ -13,16 +13,19 @@ seed: 2015
 sampler: random
 budget: 10000
 gains:
-  # lambda of r = e' + lambda e: the facts' typical 5-10, widened to 20 (lambda = 15 beat 10
-  # in the hand tuning), log-uniform.
-  lam: {low: 5, high: 20, scale: log}
+  # lambda of r = e' + lambda e: the facts' typical 5-10, widened to 2-50 (lambda = 15 beat 10
+  # in the hand tuning; the RISE and sliding-mode sweeps found their best at the top of their
+  # first ranges), log-uniform.
+  lam: {low: 2, high: 50, scale: log}
   # c, the gain on r: the facts' typical range is 20-100, but c above ~52 oscillates at the
   # 1 ms control step on f1 (velocity feedback c (d_1 + b_1) = 6 c against the arm's smallest
   # inertia; c = 55 diverged at t = 0.04 s). The top is kept at 60 so that the edge is sampled.
   c: {low: 10, high: 60, scale: linear}
-  # F, the adaptation gain (typical 10-50), and kappa, the sigma-modification (0.01-0.1).
-  F: {low: 10, high: 50, scale: log}
-  kappa: {low: 0.01, high: 0.1, scale: log}
+  # F, the adaptation gain (typical 10-50), and kappa, the sigma-modification (0.01-0.1),
+  # each widened by a factor of 2-10 on both sides so that an optimum at an edge of the
+  # typical ranges shows, log-uniform.
+  F: {low: 2, high: 200, scale: log}
+  kappa: {low: 0.001, high: 0.2, scale: log}
   # hidden units (the facts: 6-10)
   hidden: {values: [6, 8, 10]}
 cost: J

@@ -13,13 +13,17 @@ seed: 2015
 sampler: random
 budget: 10000
 gains:
-  # alpha, the position-consensus gain in q_r' = v + alpha e, log-uniform.
-  alpha: {low: 1, high: 30, scale: log}
+  # alpha, the position-consensus gain in q_r' = v + alpha e, log-uniform. A first run over
+  # [1, 30] put its best samples against the top (alpha 26-29 for all of the best 8 of 581), so
+  # the range reaches 100: on s = 0 the error decays at alpha (d_i + b_i) <= 600 1/s, still
+  # below the 1 ms control step's limit; the effort bound rejects what is too stiff.
+  alpha: {low: 1, high: 100, scale: log}
   # beta, the leader-velocity estimator gain: must exceed sup ||q_L''||_inf = 9 rad/s^2.
   beta: {low: 9.5, high: 30, scale: linear}
   # K, the linear gain on s: K (d_i + b_i)-free, so the 1 ms step allows K up to ~350 on the
   # arms' smallest inertia; the effort bound on joint 2 (150 N m) binds much earlier.
-  K: {low: 10, high: 300, scale: log}
+  # The same first run had its best at K = 12 against the old bottom 10, so it reaches 1.
+  K: {low: 1, high: 300, scale: log}
   # beta_s, the switching gain on sgn(s): 0 (no switching) to 150 (the joint-2 bound).
   beta_s: {low: 0, high: 150, scale: linear}
 cost: J
