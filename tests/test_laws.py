@@ -88,15 +88,18 @@ def smc_reference(gains: dict, m: int) -> Callable:
 
 
 def nn_reference(gains: dict, m: int, V: np.ndarray) -> Callable:
-    """The NN-adaptive reconstruction of shared/facts/baselines.md as vectors (tanh)."""
+    """The NN-adaptive reconstruction of shared/facts/baselines.md as vectors."""
     W = np.zeros((V.shape[1], m))
+    sigmoid = gains.get("activation") == "sigmoid"
+    k_z, W_B = gains.get("k_z", 0.0), gains.get("W_B", 0.0)
 
     def step(ib0, ib1) -> tuple[None, np.ndarray]:
         nonlocal W
         e, ed = consensus(ib1, "q"), consensus(ib1, "qd")
         r = ed + gains["lam"] * e
-        ph = np.tanh(np.concatenate(([1.0], ib1.q, ib1.qd, e, ed)) @ V)
-        u = gains["c"] * r + W.T @ ph
+        z = np.concatenate(([1.0], ib1.q, ib1.qd, e, ed)) @ V
+        ph = 1.0 / (1.0 + np.exp(-z)) if sigmoid else np.tanh(z)
+        u = gains["c"] * r + W.T @ ph + k_z * (np.linalg.norm(W) + W_B) * r
         weight = sum(ib1.a.values()) + sum(ib1.b.values())
         W = W + ib1.dt * (gains["F"] * np.outer(ph, r) * weight - gains["kappa"] * gains["F"] * W)
         return None, u
@@ -108,17 +111,24 @@ CASES = {
     "rise": ({"k": 50.0, "alpha1": 6.0, "alpha2": 10.0, "chi": 200.0}, "chi_sgn_e2"),
     "sliding_mode": ({"alpha": 10.0, "beta": 12.0, "K": 100.0, "beta_s": 40.0}, "v"),
     "nn_adaptive": ({"lam": 15.0, "c": 50.0, "F": 50.0, "kappa": 0.01, "hidden": 8}, None),
-}
+    # the NN law's options: sigmoid units and the robust term
+    "nn_adaptive/sigmoid+robust": (
+        {"lam": 8.0, "c": 30.0, "F": 20.0, "kappa": 0.05, "hidden": 6, "activation": "sigmoid",
+         "k_z": 0.5, "W_B": 2.0},
+        None,
+    ),
+}  # fmt: skip
 
 
 def test_every_law_has_a_reference() -> None:
-    assert set(CASES) == set(CONTROLLERS)
+    assert {c.split("/")[0] for c in CASES} == set(CONTROLLERS)
 
 
 @pytest.mark.parametrize("m", [2, 3])
 @pytest.mark.parametrize("law", sorted(CASES))
 def test_law_matches_its_vector_equations(law: str, m: int) -> None:
     gains, extra = CASES[law]
+    law = law.split("/")[0]
     cls = CONTROLLERS[law]
     ctrl = cls("i", cls.GainsModel.model_validate(gains), m, stream(7, "controller", "i"))
     if law == "rise":
