@@ -1,7 +1,8 @@
 # Chapter 2, Sec. 2.4 of the seed: ch2_sync_rise.yaml with the gains of the best feasible sample
-# of the RISE gain sweep (scenarios/sweeps/ch2_rise.yaml, the seed's protocol: random search, cost
-# J (2-37) on [2, 10] s, |u| <= [500, 150] N m on [0.2, 10] s). Sample #2931; the sweep's
-# records are in reports/sweeps/ch2_rise/ (see its summary.json for how many of the 10,000 ran).
+# of the first RISE gain sweep (the seed's protocol: 10,000 random samples, cost J (2-37) on
+# [2, 10] s, |u| <= [500, 150] N m on [0.2, 10] s), sample #2931. Its records and the ranges it
+# ran with are in reports/sweeps/ch2_rise_first/ (superseded by the wider ranges of
+# scenarios/sweeps/ch2_rise.yaml, whose results go to reports/sweeps/ch2_rise/).
 # Run:  mjsync run ch2_sync_rise_tuned
 schema_version: 1
 extends: ch2_sync_rise.yaml

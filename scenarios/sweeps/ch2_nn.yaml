@@ -13,10 +13,11 @@ seed: 2015
 sampler: random
 budget: 10000
 gains:
-  # lambda of r = e' + lambda e: the facts' typical 5-10, widened to 2-50 (lambda = 15 beat 10
-  # in the hand tuning; the RISE and sliding-mode sweeps found their best at the top of their
-  # first ranges), log-uniform.
-  lam: {low: 2, high: 50, scale: log}
+  # lambda of r = e' + lambda e: the facts' typical 5-10 widened to 2-200, log-uniform (the
+  # hand tuning found lambda = 15 better than 10; a first run over 2-50 had its best 6 of 209
+  # samples at 24-46, against that top). The position gain c lambda (d_i + b_i) reaches the
+  # 1 ms step's limit inside this range; what that breaks, the protocol rejects.
+  lam: {low: 2, high: 200, scale: log}
   # c, the gain on r: the facts' typical range is 20-100, but c above ~52 oscillates at the
   # 1 ms control step on f1 (velocity feedback c (d_1 + b_1) = 6 c against the arm's smallest
   # inertia; c = 55 diverged at t = 0.04 s). The top is kept at 60 so that the edge is sampled.
@@ -26,8 +27,8 @@ gains:
   # typical ranges shows, log-uniform.
   F: {low: 2, high: 200, scale: log}
   kappa: {low: 0.001, high: 0.2, scale: log}
-  # hidden units (the facts: 6-10)
-  hidden: {values: [6, 8, 10]}
+  # hidden units: the facts' 6-10, and 12 and 16 (the first run's best had 10, the top)
+  hidden: {values: [6, 8, 10, 12, 16]}
 cost: J
 constraints:
   - {metric: max_abs_u, max: [500, 150]}

@@ -22,18 +22,24 @@ gains:
   # oscillate (README, reproduction notes): at k = 55, 5 of the 8 corners of the alpha1, alpha2,
   # chi box below break the bound at t = 0.2 s already. Bottom: at k = 5 every corner that meets
   # the bound has J >= 0.9 (the hand-tuned point has 0.058), so lower k is not worth samples.
-  k: {low: 5, high: 55, scale: linear}
+  # The first sweep's best had k = 51.5, near that top, so the top is now 70: what oscillates
+  # breaks the bound or diverges within a few control steps, which the protocol rejects cheaply.
+  k: {low: 5, high: 70, scale: linear}
   # alpha1 of (2-6) and alpha2 of (2-14), log-uniform (their effect is multiplicative). (2-28)
   # asks alpha > 1/2, hence the bottom 0.6. Large alpha1 and alpha2 together with small k
   # destabilize the weakly connected network mode (f4 diverged at t ~ 5.5 s with k = 30,
-  # alpha1 = alpha2 = 15; with both at 15 and k = 5 or 30 |u1| passes 500 N m near t = 1 s):
-  # 15 is kept as the top and such samples are left for the protocol to reject.
+  # alpha1 = alpha2 = 15; with both at 15 and k = 5 or 30 |u1| passes 500 N m near t = 1 s);
+  # such samples are left for the protocol to reject. The first sweep (alpha2 and chi up to
+  # 15 and 400; reports/sweeps/ch2_rise_first/) found its best, #2931 (alpha1 = 4.0,
+  # alpha2 = 14.3, chi = 392), against those two tops, and a grid past them
+  # (sweeps/ch2_rise_edges.yaml) lowered J from 0.0256 to 0.0178 at alpha2 = 70, chi = 600:
+  # alpha2 now reaches 150 and chi 2000. alpha1's best lay inside its range.
   alpha1: {low: 0.6, high: 15, scale: log}
-  alpha2: {low: 0.6, high: 15, scale: log}
+  alpha2: {low: 0.6, high: 150, scale: log}
   # chi of (2-14), uniform: the robust sgn term. (2-29) bounds it below by the disturbance
   # bounds of Table 2-1 (1-5 N m) times network factors; 0 (no sgn term) is included to show
   # what the term buys: chi = 0 corners have J of 1 to 10, chi = 400 corners down to 0.3.
-  chi: {low: 0, high: 400, scale: linear}
+  chi: {low: 0, high: 2000, scale: linear}
   # The hand-tuned point k = 50, alpha1 = 6, alpha2 = 10, chi = 200 of the base scenario
   # (J = 0.058, max |u| = [163, 19] N m) lies inside every range.
 cost: J

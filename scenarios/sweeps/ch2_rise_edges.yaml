@@ -1,8 +1,9 @@
-# A probe of the edges of the RISE sweep's ranges (scenarios/sweeps/ch2_rise.yaml). Its best
-# sample, #2931 (scenarios/ch2_sync_rise_tuned.yaml: k = 51.5, alpha1 = 4.01, alpha2 = 14.3,
-# chi = 392), lies near the tops of the alpha2 (15) and chi (400) ranges. This grid keeps k and
-# alpha1 at #2931's values (from the base) and crosses alpha2 and chi past those tops, to show
-# how much J a wider random search could still find there. Not part of the seed's protocol.
+# A probe of the edges of the first RISE sweep's ranges (reports/sweeps/ch2_rise_first/; the
+# ranges of scenarios/sweeps/ch2_rise.yaml were widened after it). Its best sample, #2931
+# (scenarios/ch2_sync_rise_tuned.yaml: k = 51.5, alpha1 = 4.01, alpha2 = 14.3, chi = 392), lies
+# near the tops of the alpha2 (15) and chi (400) ranges. This grid keeps k and alpha1 at #2931's
+# values (from the base) and crosses alpha2 and chi past those tops, to show how much J a wider
+# random search could still find there. Not part of the seed's protocol.
 #   mjsync sweep scenarios/sweeps/ch2_rise_edges.yaml --out reports/sweeps/ch2_rise_edges
 schema_version: 1
 name: ch2_rise_edges
