@@ -1,12 +1,15 @@
 """Speed of the simulation loop against bare `mujoco.mj_step` on the same model, in one run.
 
     python benchmarks/bench_loop.py [scenario] [--seconds S] [--repeats N] [--no-phases]
+                                    [--lanes 1,8,32]
 
 Prints the per-step cost of (a) bare mj_step on the composed world model, (b) the full mjsync
 loop (sense, two communication rounds, controllers, disturbances, divergence check, recording
 arrays) without the Rerun recording, and their ratio; then (c) where a control step's time goes,
 from one more, instrumented run (each phase's timer overhead, calibrated on an empty call, is
-subtracted). Not a test: these machines are shared and noisy, so the numbers are for reading, not
+subtracted); then (d) the loop with lanes (the scenario B times side by side, as a gain sweep
+runs it): us per control step for all lanes, per lane, and per lane against bare mj_step.
+Not a test: these machines are shared and noisy, so the numbers are for reading, not
 asserting; the best of `--repeats` runs is reported.
 """
 
@@ -19,6 +22,7 @@ from typing import Any
 
 import mujoco
 
+from mjsync.controllers import CONTROLLERS
 from mjsync.paths import resolve_scenario
 from mjsync.runner import Runner
 from mjsync.scenario import Loaded, load
@@ -116,6 +120,7 @@ def main() -> None:
     ap.add_argument("--seconds", type=float, default=2.0, help="simulated seconds per repeat")
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--no-phases", action="store_true", help="skip the per-phase breakdown")
+    ap.add_argument("--lanes", default="1,8,32", help="lane counts to time (comma-separated)")
     args = ap.parse_args()
     loaded = load(resolve_scenario(args.scenario))
     spec = loaded.spec.model_copy(
@@ -139,6 +144,18 @@ def main() -> None:
     print(f"  real-time factor    {1e6 * spec.time.dt / best_loop:8.1f}x")
     if not args.no_phases:
         phases(loaded, best_bare, best_loop)
+    counts = [int(x) for x in args.lanes.split(",") if x.strip()]
+    if counts and CONTROLLERS[loaded.spec.controller.type].lanes:
+        print("  lanes (one Runner, B copies of the scenario; per control step):")
+        for B in counts:
+            best = float("inf")
+            for _ in range(args.repeats):
+                res = Runner(loaded, lanes=[loaded.gains] * B).run_lanes()
+                best = min(best, res[0].loop_time_s / res[0].steps * 1e6)
+            print(
+                f"    B = {B:3d}  {best:9.1f} us all lanes  {best / B:7.1f} us per lane  "
+                f"{best / B / best_bare:5.1f}x bare mj_step per lane"
+            )
 
 
 if __name__ == "__main__":

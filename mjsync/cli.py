@@ -144,6 +144,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
             workers=workers,
             address=args.address,
             resume=args.resume,
+            batch=args.batch,
         )
     except sw.SweepUsageError as e:
         print(f"error: {e}", file=sys.stderr)
@@ -218,6 +219,12 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--budget", type=_positive, help="samples 0..N-1 (overrides the file's)")
     s.add_argument("--workers", type=_positive, help="parallel workers (default: CPU count)")
     s.add_argument("--backend", choices=("local", "ray"), default="local")
+    s.add_argument(
+        "--batch",
+        type=_positive,
+        help="samples per batch, run as lanes of one simulation (default: up to 32, so that "
+        "every worker gets at least 4 batches); 1 runs every sample alone (same numbers)",
+    )
     s.add_argument("--address", help="Ray cluster to join (--backend ray; default: start one)")
     s.add_argument("--out", help="output folder (default runs/sweeps/<name>)")
     s.add_argument("--resume", action="store_true", help="continue the sweep in --out")

@@ -160,3 +160,79 @@ def test_nn_weights_adapt_and_stay_read_only_v() -> None:
         ctrl.control(ib1)
     assert np.abs(ctrl.W).max() > 0
     assert np.array_equal(ctrl.V, V0) and not ctrl.V.flags.writeable
+
+
+LANE_GAINS = {  # three lanes per law: the swept floats differ, the rest is shared
+    "rise": [{"k": 50.0, "alpha1": 6.0, "alpha2": 10.0, "chi": 200.0},
+             {"k": 20.0, "alpha1": 1.5, "alpha2": 60.0, "chi": 0.0},
+             {"k": 51.5, "alpha1": 4.0, "alpha2": 14.3, "chi": 392.0}],
+    "sliding_mode": [{"alpha": 10.0, "beta": 12.0, "K": 100.0, "beta_s": 40.0},
+                     {"alpha": 170.0, "beta": 9.7, "K": 0.3, "beta_s": 80.0},
+                     {"alpha": 1.0, "beta": 30.0, "K": 5.0, "beta_s": 0.0}],
+    "nn_adaptive": [{"lam": 15.0, "c": 50.0, "F": 50.0, "kappa": 0.01, "hidden": 8},
+                    {"lam": 90.0, "c": 37.0, "F": 12.5, "kappa": 0.06, "hidden": 8},
+                    {"lam": 2.0, "c": 10.0, "F": 200.0, "kappa": 0.001, "hidden": 8}],
+}  # fmt: skip
+
+
+def _stack(inboxes: list) -> object:
+    """One lane inbox from B single ones (same links, same leader)."""
+    first = inboxes[0]
+    nb = {
+        j: {f: np.stack([ib.neighbours[j][f] for ib in inboxes]) for f in first.neighbours[j]}
+        for j in first.neighbours
+    }
+    q = np.stack([ib.q for ib in inboxes])
+    qd = np.stack([ib.qd for ib in inboxes])
+    return make_inbox(first.t, first.dt, q, qd, nb, first.a, first.leaders, first.b)
+
+
+@pytest.mark.parametrize("law", sorted(LANE_GAINS))
+def test_lanes_are_bit_for_bit_single_runs(law: str) -> None:
+    """B lanes with LaneGains give, row by row, exactly what B single controllers give."""
+    from mjsync.controllers.base import LaneGains
+
+    cls = CONTROLLERS[law]
+    assert cls.lanes
+    models = [cls.GainsModel.model_validate(g) for g in LANE_GAINS[law]]
+    singles = [cls("i", g, 2, stream(7, "controller", "i")) for g in models]
+    lanes = cls("i", LaneGains(models), 2, stream(7, "controller", "i"))
+    extra = CASES[law][1]
+    streams = [list(inboxes(2, seed=20 + b, extra=extra)) for b in range(len(models))]
+    for k in range(STEPS):
+        pairs = [s[k] for s in streams]
+        # the leader is the same in every lane
+        pairs = [
+            (
+                make_inbox(*_fields(p0, pairs[0][0].leaders)),
+                make_inbox(*_fields(p1, pairs[0][1].leaders)),
+            )
+            for p0, p1 in pairs
+        ]
+        pub = [c.publish(p0) for c, (p0, _) in zip(singles, pairs, strict=True)]
+        pub_lanes = lanes.publish(_stack([p0 for p0, _ in pairs]))
+        if extra is not None:
+            assert np.array_equal(np.asarray(pub_lanes[extra]), np.stack([p[extra] for p in pub]))
+        u = np.stack([c.control(p1) for c, (_, p1) in zip(singles, pairs, strict=True)])
+        u_lanes = lanes.control(_stack([p1 for _, p1 in pairs]))
+        assert u_lanes.shape == (len(models), 2)
+        assert np.array_equal(u_lanes, u), (law, k, u_lanes - u)
+
+
+def _fields(ib, leaders) -> tuple:
+    return (ib.t, ib.dt, ib.q, ib.qd, ib.neighbours, ib.a, leaders, ib.b)
+
+
+def test_lane_gains_share_what_is_equal_and_refuse_differing_non_floats() -> None:
+    from mjsync.controllers.base import LaneGains, discrete_key
+
+    cls = CONTROLLERS["nn_adaptive"]
+    a, b = (cls.GainsModel.model_validate(g) for g in LANE_GAINS["nn_adaptive"][:2])
+    lg = LaneGains([a, b])
+    assert lg.hidden == 8 and lg.activation == "tanh" and lg.kappa.shape == (2, 1)
+    assert lg.F[1, 0] == 12.5 and not lg.F.flags.writeable
+    assert discrete_key(a) == discrete_key(b)
+    c = cls.GainsModel.model_validate({**LANE_GAINS["nn_adaptive"][0], "hidden": 6})
+    assert discrete_key(c) != discrete_key(a)
+    with pytest.raises(ValueError, match="hidden"):
+        LaneGains([a, c])

@@ -128,6 +128,57 @@ def test_local_run_writes_results_summary_and_best(sweep_file, tmp_path: Path) -
     assert again["J"] == best["cost"]
 
 
+TIMES = ("wall_s", "cpu_s")
+
+
+def _numbers(out: Path) -> dict[int, dict[str, Any]]:
+    return {
+        r["id"]: {k: v for k, v in r.items() if k not in TIMES}
+        for r in lines(out / "results.jsonl")
+    }
+
+
+def test_batches_of_lanes_give_the_numbers_of_single_runs(sweep_file, tmp_path: Path) -> None:
+    """The batch size (samples run as lanes of one simulation) never changes a record; the
+    sweep's samples include an infeasible (aborted) and a diverging one, which stop their lane
+    only. --batch 1 runs every sample alone."""
+    sw = sweep_file(budget=7, gains={"k": {"low": 5, "high": 400}, "alpha1": {"low": 1, "high": 8}})
+    rc = [
+        main(
+            [
+                "sweep",
+                str(sw),
+                "--workers",
+                "1",
+                "--batch",
+                str(b),
+                "--out",
+                str(tmp_path / f"b{b}"),
+            ]
+        )
+        for b in (1, 7, 3)
+    ]
+    assert rc == [0, 0, 0]
+    one = _numbers(tmp_path / "b1")
+    assert {r["status"] for r in one.values()} >= {"ok", "diverged"}, one
+    assert _numbers(tmp_path / "b7") == one and _numbers(tmp_path / "b3") == one
+
+
+def test_batch_size_defaults() -> None:
+    from mjsync.sweep.backends import MAX_BATCH, batch_size, chunks
+
+    assert batch_size(10000, 2) == MAX_BATCH and batch_size(20, 2) == 3 and batch_size(1, 8) == 1
+    assert batch_size(10000, 2, batch=5) == 5
+    assert chunks([(k, {}) for k in range(7)], 3) == [
+        [(0, {}), (1, {}), (2, {})],
+        [(3, {}), (4, {}), (5, {})],
+        [(6, {})],
+    ]
+    mixed = [(k, {"lam": 1.0 + k, "hidden": 6 + 2 * (k % 2)}) for k in range(7)]
+    batches = chunks(mixed, 3)
+    assert [[sid for sid, _ in b] for b in batches] == [[0, 2, 4], [6], [1, 3, 5]]
+
+
 def test_existing_results_need_resume(sweep_file, tmp_path: Path) -> None:
     out = tmp_path / "out"
     out.mkdir()

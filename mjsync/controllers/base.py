@@ -12,16 +12,22 @@ Each control step has two communication rounds:
 Then `control(inbox)` (inbox now also holding the round-1 fields) returns u_i and advances the
 controller's own integrators by one control period `inbox.dt`.
 
-The consensus sums come as arrays (`consensus_error`, `neighbour_sum`) and as lists of floats
-(`consensus_terms`, `consensus_terms_pair`, `neighbour_terms`, for laws written in float
-arithmetic: a plant has a handful of coordinates, where each numpy call costs more than the
-arithmetic). All of them do the same operations in the same order, so they agree bit for bit.
+Lanes. A gain sweep runs many copies of one scenario that differ only in their gains side by
+side, in lock step (`mjsync.runner.Runner(..., lanes=...)`): lane b is one whole, independent
+network. A controller class that declares `lanes = True` then serves its follower in every lane
+at once: the inbox's own and followers' fields have shape (B, m) (row b: lane b), the leaders'
+(m,) (a leader is the same in every lane), and each gain that differs between lanes is a (B, 1)
+array (`LaneGains`; a gain equal in every lane stays a number). Written with numpy broadcasting
+(index coordinates as `x[..., j]`), one law serves a single run (arrays (m,), number gains) and
+lanes alike, with the same floating-point operations per element, so lane b's numbers are bit
+for bit those of a single run with lane b's gains. Controllers without `lanes` are run one
+sample at a time.
 """
 
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from dataclasses import fields as dataclass_fields
 from typing import ClassVar
@@ -58,10 +64,15 @@ class Controller(ABC):
     GainsModel: ClassVar[type[Gains]]
     publishes: ClassVar[tuple[str, ...]] = ()
     sync_to_one_leader: ClassVar[bool] = False  # needs one leader and Assumption 2.5
+    lanes: ClassVar[bool] = False  # serves lanes (see the module docstring)
 
-    def __init__(self, agent: str, gains: Gains, m: int, rng: np.random.Generator) -> None:
-        """`rng`: this agent's own stream of the scenario's seeded generator (`mjsync.rng`),
-        the only randomness a controller may use."""
+    def __init__(
+        self, agent: str, gains: Gains | LaneGains, m: int, rng: np.random.Generator
+    ) -> None:
+        """`gains`: the follower's gain model, or with lanes their `LaneGains`. `rng`: this
+        agent's own stream of the scenario's seeded generator (`mjsync.rng`), the only
+        randomness a controller may use; with lanes it is the stream of every lane (they are
+        the same scenario), so draws made once (e.g. fixed random weights) are every lane's."""
         self.agent = agent
         self.gains = gains
         self.m = m
@@ -113,128 +124,64 @@ def make_inbox(
     return ib
 
 
-def sign(x: float) -> float:
-    """np.sign of one float: 1, -1, 0 for either zero, nan for nan."""
-    return 1.0 if x > 0.0 else (-1.0 if x < 0.0 else (0.0 if x == 0.0 else x))
+class LaneGains:
+    """The gains of B lanes of one controller: each field equal in every lane is that value;
+    each float field that differs is a (B, 1) array (row b: lane b), so that it broadcasts
+    against (B, m) states. Any other field that differs between lanes is an error (a sweep
+    runs such samples in separate batches). `lanes` is B, `models` the lanes' own models."""
+
+    def __init__(self, models: Sequence[Gains]) -> None:
+        if not models:
+            raise ValueError("LaneGains needs at least one lane")
+        kinds = {type(m) for m in models}
+        if len(kinds) != 1:
+            raise ValueError(f"lanes of different gain models: {sorted(k.__name__ for k in kinds)}")
+        self.models = tuple(models)
+        self.lanes = len(models)
+        first = models[0]
+        for name in type(first).model_fields:
+            values = [getattr(m, name) for m in models]
+            if all(v == values[0] for v in values):
+                setattr(self, name, values[0])
+            elif all(type(v) is float for v in values):
+                col = np.array(values, dtype=float)[:, None]
+                col.setflags(write=False)
+                setattr(self, name, col)
+            else:
+                raise ValueError(
+                    f"gain {name!r} differs between lanes but is not a float: {values[:4]}"
+                )
+
+    def __repr__(self) -> str:
+        return f"LaneGains({type(self.models[0]).__name__}, lanes={self.lanes})"
 
 
-def _is_vector(x: object) -> bool:
-    return type(x) is np.ndarray and x.ndim == 1 and x.dtype == np.float64  # type: ignore[union-attr]
-
-
-def consensus_terms(inbox: Inbox, field: str, own: list[float]) -> list[float]:
-    """`consensus_error` as a list of floats, for a 1-D field given as `own = x_i.tolist()`.
-
-    Same operations in the same order as the array version (so bit-identical), in plain float
-    arithmetic, which for the few coordinates of a plant is much cheaper than numpy calls."""
-    n = len(own)
-    if n == 2:
-        o0, o1 = own
-        e0 = e1 = 0.0
-        nb, ld = inbox.neighbours, inbox.leaders
-        for j, w in inbox.a.items():
-            x0, x1 = nb[j][field].tolist()
-            e0 += w * (x0 - o0)
-            e1 += w * (x1 - o1)
-        for leader, w in inbox.b.items():
-            x0, x1 = ld[leader][field].tolist()
-            e0 += w * (x0 - o0)
-            e1 += w * (x1 - o1)
-        return [e0, e1]
-    e = [0.0] * n
-    for j, w in inbox.a.items():
-        x = inbox.neighbours[j][field].tolist()
-        e = [ec + w * (xc - oc) for ec, xc, oc in zip(e, x, own, strict=True)]
-    for leader, w in inbox.b.items():
-        x = inbox.leaders[leader][field].tolist()
-        e = [ec + w * (xc - oc) for ec, xc, oc in zip(e, x, own, strict=True)]
-    return e
-
-
-def consensus_terms_pair(
-    inbox: Inbox, field: str, own: list[float], field2: str, own2: list[float]
-) -> tuple[list[float], list[float]]:
-    """`consensus_terms` of two fields in one pass over the links (e.g. "q" and "qd" for the
-    seed's e_i and e_i'); each result bit-identical to its own `consensus_terms`."""
-    if len(own) != 2 or len(own2) != 2:
-        return consensus_terms(inbox, field, own), consensus_terms(inbox, field2, own2)
-    o0, o1 = own
-    p0, p1 = own2
-    e0 = e1 = f0 = f1 = 0.0
-    nb = inbox.neighbours
-    for j, w in inbox.a.items():
-        msg = nb[j]
-        x0, x1 = msg[field].tolist()
-        y0, y1 = msg[field2].tolist()
-        e0 += w * (x0 - o0)
-        e1 += w * (x1 - o1)
-        f0 += w * (y0 - p0)
-        f1 += w * (y1 - p1)
-    ld = inbox.leaders
-    for leader, w in inbox.b.items():
-        msg = ld[leader]
-        x0, x1 = msg[field].tolist()
-        y0, y1 = msg[field2].tolist()
-        e0 += w * (x0 - o0)
-        e1 += w * (x1 - o1)
-        f0 += w * (y0 - p0)
-        f1 += w * (y1 - p1)
-    return [e0, e1], [f0, f1]
-
-
-def neighbour_terms(inbox: Inbox, field: str, own: list[float]) -> list[float]:
-    """`neighbour_sum` as a list of floats, for `own = y_i.tolist()` (bit-identical)."""
-    n = len(own)
-    if n == 2:
-        o0, o1 = own
-        s0 = s1 = 0.0
-        nb = inbox.neighbours
-        for j, w in inbox.a.items():
-            y0, y1 = nb[j][field].tolist()
-            s0 += w * (o0 - y0)
-            s1 += w * (o1 - y1)
-        return [s0, s1]
-    s = [0.0] * n
-    for j, w in inbox.a.items():
-        y = inbox.neighbours[j][field].tolist()
-        s = [sc + w * (oc - yc) for sc, oc, yc in zip(s, own, y, strict=True)]
-    return s
-
-
-def _fields_are_vectors(inbox: Inbox, field: str, own: np.ndarray, leaders: bool) -> bool:
-    if not _is_vector(own):
-        return False
-    n = own.shape[0]
-    for j in inbox.a:
-        x = inbox.neighbours[j][field]
-        if not (_is_vector(x) and x.shape[0] == n):
-            return False
-    if leaders:
-        for leader in inbox.b:
-            x = inbox.leaders[leader][field]
-            if not (_is_vector(x) and x.shape[0] == n):
-                return False
-    return True
+def discrete_key(gains: Gains) -> tuple[tuple[str, object], ...]:
+    """The fields of a gain model that lanes must share (all but its floats), as a sortable
+    key: samples with equal keys can run as lanes of one batch."""
+    return tuple(
+        (name, getattr(gains, name))
+        for name in type(gains).model_fields
+        if type(getattr(gains, name)) is not float
+    )
 
 
 def consensus_error(inbox: Inbox, field: str, own: np.ndarray) -> np.ndarray:
     """sum_j a_ij (x_j - x_i) + sum_l b_il (x_l - x_i) of one state field: the seed's (2-5)
-    for field "q" and its time derivative for field "qd"."""
-    if _fields_are_vectors(inbox, field, own, leaders=True):
-        return np.array(consensus_terms(inbox, field, own.tolist()))
+    for field "q" and its time derivative for field "qd" (terms added in this order)."""
     e = np.zeros_like(own)
+    nb, ld = inbox.neighbours, inbox.leaders
     for j, a in inbox.a.items():
-        e += a * (inbox.neighbours[j][field] - own)
+        e += a * (nb[j][field] - own)
     for leader, b in inbox.b.items():
-        e += b * (inbox.leaders[leader][field] - own)
+        e += b * (ld[leader][field] - own)
     return e
 
 
 def neighbour_sum(inbox: Inbox, field: str, own: np.ndarray) -> np.ndarray:
     """sum_j a_ij (own - y_j) of a published field y (as in the seed's (2-14))."""
-    if _fields_are_vectors(inbox, field, own, leaders=False):
-        return np.array(neighbour_terms(inbox, field, own.tolist()))
     s = np.zeros_like(own)
+    nb = inbox.neighbours
     for j, a in inbox.a.items():
-        s += a * (own - inbox.neighbours[j][field])
+        s += a * (own - nb[j][field])
     return s

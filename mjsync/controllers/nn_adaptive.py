@@ -14,19 +14,20 @@ W_i(0) = 0, integrated with forward Euler at the control rate (u_k uses W_k). Th
 [1] is uniformly ultimately bounded, not asymptotic: a residual error remains (the seed's
 Fig. 2-2a). The robust term is added with the sign that pushes along r_i (the stabilizing
 direction of c r_i); the facts write it as an optional term whose sign they leave implicit.
+
+The inner products V^T x and W^T phi are elementwise products summed over an axis that is not
+the last (numpy adds those terms in order), not a library matrix product, so that a lane's
+numbers do not depend on how many lanes run together. Serves lanes (`controllers.base`).
 """
 
 from __future__ import annotations
 
-import math
-from math import fsum
-from operator import mul
 from typing import ClassVar, Literal
 
 import numpy as np
 from pydantic import Field
 
-from mjsync.controllers.base import Controller, Gains, Inbox, consensus_terms_pair
+from mjsync.controllers.base import Controller, Gains, Inbox, LaneGains, consensus_error
 
 
 class NNGains(Gains):
@@ -45,57 +46,46 @@ class NNAdaptive(Controller):
     name: ClassVar[str] = "nn_adaptive"
     GainsModel: ClassVar[type[Gains]] = NNGains
     sync_to_one_leader: ClassVar[bool] = True
+    lanes: ClassVar[bool] = True
 
-    def __init__(self, agent: str, gains: Gains, m: int, rng: np.random.Generator) -> None:
+    def __init__(
+        self, agent: str, gains: Gains | LaneGains, m: int, rng: np.random.Generator
+    ) -> None:
         super().__init__(agent, gains, m, rng)
-        assert isinstance(gains, NNGains)
+        g = self.gains
         n_in = 1 + 4 * m  # V: drawn once from this agent's seeded stream
-        self.V = rng.uniform(-gains.v_scale, gains.v_scale, (n_in, gains.hidden)) / np.sqrt(n_in)
+        self.V = rng.uniform(-g.v_scale, g.v_scale, (n_in, g.hidden)) / np.sqrt(n_in)
         self.V.setflags(write=False)
-        # Speed: V^T x is one numpy product; the rest of the law runs in plain float
-        # arithmetic on lists (a plant has a handful of coordinates and 6-10 hidden units, where
-        # numpy's per-call overhead would dominate), its inner products by math.fsum (exactly
-        # rounded: the same bits on every Python version).
-        self._W_cols = [[0.0] * gains.hidden for _ in range(m)]  # W as [m][hidden]
-        self._act = math.tanh if gains.activation == "tanh" else _sigmoid
+        self.W: np.ndarray | None = None  # output weights, (..., hidden, m); 0 at the start
 
-    @property
-    def W(self) -> np.ndarray:
-        """The output-layer weights W_i, shape (hidden, m)."""
-        return np.array(self._W_cols).T
-
-    def phi(self, x: list[float]) -> list[float]:
-        """act(V^T x) of the input vector x = [1, q, q', e, e']."""
-        z = _array(x) @ self.V
-        if self._act is math.tanh:
-            return _tanh(z).tolist()
-        return [_sigmoid(zh) for zh in z.tolist()]
+    def phi(self, x: np.ndarray) -> np.ndarray:
+        """act(V^T x), (..., hidden), of the inputs x = [1, q, q', e, e'], (..., n_in)."""
+        z = (x[..., :, None] * self.V).sum(axis=-2)
+        if self.gains.activation == "tanh":
+            return np.tanh(z)
+        return 0.5 + 0.5 * np.tanh(0.5 * z)  # the logistic function, without overflow
 
     def control(self, inbox: Inbox) -> np.ndarray:
         g = self.gains
-        assert isinstance(g, NNGains)
-        q, qd = inbox.q.tolist(), inbox.qd.tolist()
-        e, ed = consensus_terms_pair(inbox, "q", q, "qd", qd)
-        lam, c = g.lam, g.c
-        r = [y + lam * x for y, x in zip(ed, e, strict=True)]
-        ph = self.phi([1.0, *q, *qd, *e, *ed])
-        W_cols = self._W_cols
-        u = [c * rj + fsum(map(mul, w, ph)) for rj, w in zip(r, W_cols, strict=True)]
+        q, qd = inbox.q, inbox.qd
+        e = consensus_error(inbox, "q", q)
+        ed = consensus_error(inbox, "qd", qd)
+        r = ed + g.lam * e
+        one = np.ones((*q.shape[:-1], 1))
+        ph = self.phi(np.concatenate((one, q, qd, e, ed), axis=-1))
+        W = self.W if self.W is not None else np.zeros((*q.shape[:-1], g.hidden, q.shape[-1]))
+        u = g.c * r + (W * ph[..., :, None]).sum(axis=-2)  # c r + W^T phi
         if g.k_z > 0:
-            robust = g.k_z * (math.sqrt(fsum(w * w for col in W_cols for w in col)) + g.W_B)
-            u = [uj + robust * rj for uj, rj in zip(u, r, strict=True)]
+            norm = np.sqrt((W * W).sum(axis=(-2, -1)))[..., None]
+            u = u + g.k_z * (norm + g.W_B) * r
         # W' = F phi r^T (d_i + b_i) - kappa F W, one forward-Euler step
-        Fw = g.F * (sum(inbox.a.values()) + sum(inbox.b.values()))
-        kF, dt = g.kappa * g.F, inbox.dt
-        self._W_cols = [
-            [w + dt * (Fw * p * rj - kF * w) for w, p in zip(col, ph, strict=True)]
-            for rj, col in zip(r, W_cols, strict=True)
-        ]
-        return np.array(u)
+        weight = sum(inbox.a.values()) + sum(inbox.b.values())
+        F = _col(g.F)
+        W_dot = F * (ph[..., :, None] * r[..., None, :]) * weight - _col(g.kappa) * F * W
+        self.W = W + inbox.dt * W_dot
+        return u
 
 
-_array, _tanh = np.array, np.tanh
-
-
-def _sigmoid(z: float) -> float:
-    return 1.0 / (1.0 + math.exp(-z)) if z >= 0.0 else math.exp(z) / (1.0 + math.exp(z))
+def _col(gain: float | np.ndarray) -> float | np.ndarray:
+    """A lane gain (B, 1) as (B, 1, 1), to broadcast against (B, hidden, m); a number as is."""
+    return gain[..., None] if isinstance(gain, np.ndarray) else gain

@@ -12,6 +12,7 @@ module implements the reconstruction of that family written in shared/facts/base
 with e_i the seed's (2-5) and beta > sup ||q_L''||_inf for the estimator to converge. u_i is
 discontinuous and chatters, as the seed's Fig. 2-4b shows. Neighbours exchange v_j (published in
 round 1) besides (q_j, q_j'); v_i(0) = 0, integrated with forward Euler at the control rate.
+Serves lanes (`controllers.base`).
 """
 
 from __future__ import annotations
@@ -25,9 +26,9 @@ from mjsync.controllers.base import (
     Controller,
     Gains,
     Inbox,
-    consensus_terms,
-    neighbour_terms,
-    sign,
+    LaneGains,
+    consensus_error,
+    neighbour_sum,
 )
 
 
@@ -43,34 +44,28 @@ class SlidingMode(Controller):
     GainsModel: ClassVar[type[Gains]] = SlidingModeGains
     publishes: ClassVar[tuple[str, ...]] = ("v",)
     sync_to_one_leader: ClassVar[bool] = True
+    lanes: ClassVar[bool] = True
 
-    def __init__(self, agent: str, gains: Gains, m: int, rng: np.random.Generator) -> None:
+    def __init__(
+        self, agent: str, gains: Gains | LaneGains, m: int, rng: np.random.Generator
+    ) -> None:
         super().__init__(agent, gains, m, rng)
-        # plain float arithmetic on lists, element by element as the vector form (bit-identical
-        # to it): for a handful of coordinates numpy's per-call overhead would dominate
-        self._v = [0.0] * m
+        self.v: np.ndarray | None = None  # the leader-velocity estimate v_i, 0 at the start
 
-    @property
-    def v(self) -> np.ndarray:
-        """The leader-velocity estimate v_i."""
-        return np.array(self._v)
-
-    def publish(self, inbox: Inbox) -> dict[str, list[float]]:
-        return {"v": self._v}  # the network sends a read-only array copy
+    def publish(self, inbox: Inbox) -> dict[str, np.ndarray]:
+        if self.v is None:
+            self.v = np.zeros_like(inbox.q)
+        return {"v": self.v}  # the network sends a read-only copy
 
     def control(self, inbox: Inbox) -> np.ndarray:
         g = self.gains
-        assert isinstance(g, SlidingModeGains)
-        v = self._v
+        v = self.v if self.v is not None else np.zeros_like(inbox.q)
         # sum_j a_ij (v_i - v_j) + b_i (v_i - q_L'): the leader's velocity stands for its v
-        mismatch = neighbour_terms(inbox, "v", v)
+        mismatch = neighbour_sum(inbox, "v", v)
         for leader, b in inbox.b.items():
-            qd_l = inbox.leaders[leader]["qd"].tolist()
-            mismatch = [x + b * (vc - y) for x, vc, y in zip(mismatch, v, qd_l, strict=True)]
-        e = consensus_terms(inbox, "q", inbox.q.tolist())
-        alpha, K, beta_s = g.alpha, g.K, g.beta_s
-        s = [y - (vc + alpha * x) for y, vc, x in zip(inbox.qd.tolist(), v, e, strict=True)]
-        u = [-K * x - beta_s * sign(x) for x in s]
-        step = inbox.dt * g.beta
-        self._v = [vc - step * sign(x) for vc, x in zip(v, mismatch, strict=True)]
-        return np.array(u)
+            mismatch = mismatch + b * (v - inbox.leaders[leader]["qd"])
+        e = consensus_error(inbox, "q", inbox.q)
+        s = inbox.qd - (v + g.alpha * e)
+        u = -g.K * s - g.beta_s * np.sign(s)
+        self.v = v - inbox.dt * g.beta * np.sign(mismatch)
+        return u

@@ -60,6 +60,7 @@ def run_sweep(
     resume: bool = False,
     progress: TextIO | None = None,
     tty: bool | None = None,
+    batch: int | None = None,
 ) -> Outcome:
     """Run samples 0 .. sweep.budget-1 that have no record in `out` yet (see module doc).
 
@@ -71,7 +72,7 @@ def run_sweep(
     out.mkdir(parents=True, exist_ok=True)
     lock = _lock(out)
     try:
-        return _run(sweep, out, backend, workers, address, resume, progress, tty)
+        return _run(sweep, out, backend, workers, address, resume, progress, tty, batch)
     except BaseException:
         if created and not (out / res.RESULTS).exists():  # leave no empty folder behind
             (out / ".lock").unlink(missing_ok=True)
@@ -108,6 +109,7 @@ def _run(
     resume: bool,
     progress: TextIO | None,
     tty: bool | None,
+    batch: int | None = None,
 ) -> Outcome:
     results_path, meta_path = out / res.RESULTS, out / res.META
     notes: list[str] = []
@@ -135,7 +137,7 @@ def _run(
     todo = [(k, sweep.gains(k)) for k in range(sweep.budget) if k not in records]
     # start the backend before writing anything: a cluster that cannot be joined leaves no
     # folder behind that would then ask for --resume
-    engine = start_backend(backend, config, workers, address) if todo else None
+    engine = start_backend(backend, config, workers, address, batch) if todo else None
     interrupted = False
     ran = 0
     try:

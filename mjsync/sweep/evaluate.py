@@ -14,7 +14,11 @@ Status of a sample:
     error       an exception (its text is the reason); metrics null
 
 A worker process builds one `Context` per base scenario (by digest) and reuses it for every
-sample it evaluates.
+sample it evaluates. Samples come in batches (`evaluate_batch`): when the controller serves
+lanes (`controllers.base`), the samples of a batch that share their non-float gains run as the
+lanes of one `Runner` (`mjsync.runner`), which gives each exactly the numbers of its own run;
+a batch's time is shared out evenly among its samples (`wall_s`, `cpu_s`). Should a lane run
+fail as a whole, its samples are evaluated again one by one.
 """
 
 from __future__ import annotations
@@ -32,12 +36,12 @@ import numpy as np
 
 from mjsync import metrics as met
 from mjsync.controllers import CONTROLLERS, Gains
+from mjsync.controllers.base import discrete_key
 from mjsync.outputs import json_safe
-from mjsync.runner import Runner
+from mjsync.runner import Abort, LaneAbort, Result, Runner
 from mjsync.scenario import CheckSpec, Loaded, parse, resolve
 
 STATUSES = ("ok", "infeasible", "diverged", "error")
-AbortHook = Callable[[float, np.ndarray], str | None]
 
 
 @dataclass(frozen=True)
@@ -60,38 +64,42 @@ def _fmt(v: float | list[float]) -> str:
 
 def make_abort(
     constraints: tuple[CheckSpec, ...], windows: dict[str, tuple[float, float]], coords: list[str]
-) -> AbortHook | None:
-    """An abort hook for the upper bounds on effort metrics; None if there are none.
+) -> LaneAbort | None:
+    """An abort hook (for lanes: U is (lanes, agents, m)) for the upper bounds on effort
+    metrics; None if there are none.
 
-    It fires at a control step inside the metric's window (`metrics.window_mask`) whose u makes
-    the metric exceed its bound, which is exactly when the full run's metric would fail."""
+    It names a lane at a control step inside the metric's window (`metrics.window_mask`) whose
+    u makes the metric exceed its bound, which is exactly when that lane's full run's metric
+    would fail."""
     eps = met.WINDOW_EPS  # the closed-window tolerance of metrics.window_mask
-    tests: list[tuple[float, float, Callable[[np.ndarray], str | None]]] = []
+    tests: list[tuple[float, float, Callable[[np.ndarray], dict[int, str]]]] = []
     m = len(coords)
     for c in constraints:
         if c.max is None:
             continue
         if c.metric == "max_abs_u":
-            bound = [float(b) for b in (c.max if isinstance(c.max, list) else [c.max] * m)]
-            tiled: dict[int, list[float]] = {}
+            bound = np.array(c.max if isinstance(c.max, list) else [c.max] * m, dtype=float)
 
-            def test(U: np.ndarray, bound: list[float] = bound, tiled: dict = tiled) -> str | None:
-                # plain floats: on a (agents x m) array this is ~4x faster than numpy ufuncs
-                vals = U.ravel().tolist()
-                flat = tiled.get(len(vals)) or tiled.setdefault(len(vals), bound * U.shape[0])
-                for k, (x, b) in enumerate(zip(vals, flat, strict=True)):
-                    if x > b or -x > b:
-                        j = k % m
-                        peak = float(np.abs(U[:, j]).max())
-                        return f"max_abs_u[{coords[j]}] = {peak:.4g} > {bound[j]:g}"
-                return None
+            def test(U: np.ndarray, bound: np.ndarray = bound) -> dict[int, str]:
+                over = np.abs(U) > bound  # (lanes, agents, m); NaN is not over (divergence is)
+                if not over.any():
+                    return {}
+                out = {}
+                for lane in np.flatnonzero(over.any(axis=(1, 2))):
+                    j = int(np.flatnonzero(over[lane].any(axis=0))[0])
+                    peak = float(np.abs(U[lane, :, j]).max())
+                    out[int(lane)] = f"max_abs_u[{coords[j]}] = {peak:.4g} > {bound[j]:g}"
+                return out
 
         elif c.metric == "max_u_norm":
             b = float(c.max)  # type: ignore[arg-type]
 
-            def test(U: np.ndarray, b: float = b) -> str | None:
-                peak = float(np.linalg.norm(U, axis=1).max())  # as metrics.max_u_norm
-                return f"max_u_norm = {peak:.4g} > {b:g}" if peak > b else None
+            def test(U: np.ndarray, b: float = b) -> dict[int, str]:
+                peak = np.linalg.norm(U, axis=-1).max(axis=-1)  # as metrics.max_u_norm
+                return {
+                    int(lane): f"max_u_norm = {float(peak[lane]):.4g} > {b:g}"
+                    for lane in np.flatnonzero(peak > b)
+                }
 
         else:
             continue
@@ -100,15 +108,26 @@ def make_abort(
     if not tests:
         return None
 
-    def abort(t: float, U: np.ndarray) -> str | None:
+    def abort(t: float, U: np.ndarray) -> dict[int, str]:
+        out: dict[int, str] = {}
         for lo, hi, test in tests:
             if lo <= t <= hi:
-                why = test(U)
-                if why is not None:
-                    return f"{why} at t = {t:.4g} s"
-        return None
+                for lane, why in test(U).items():
+                    out.setdefault(lane, f"{why} at t = {t:.4g} s")
+        return out
 
     return abort
+
+
+def single(abort: LaneAbort | None) -> Abort | None:
+    """A lane abort hook as the hook of a single run (U (agents, m))."""
+    if abort is None:
+        return None
+
+    def one(t: float, U: np.ndarray) -> str | None:
+        return abort(t, U[None]).get(0)
+
+    return one
 
 
 class Context:
@@ -124,6 +143,7 @@ class Context:
         self.model: type[Gains] = CONTROLLERS[ctl.type].GainsModel
         self.raw_gains = {i: {**ctl.gains, **ctl.per_agent.get(i, {})} for i in self.base.followers}
         self.abort = make_abort(config.constraints, self.base.windows, list(self.base.plant.coords))
+        self.lanes = CONTROLLERS[ctl.type].lanes
 
     def with_gains(self, gains: dict[str, float]) -> Loaded:
         """The base scenario with `gains` replacing the swept gains of every follower."""
@@ -131,39 +151,83 @@ class Context:
         return dataclasses.replace(self.base, gains=new)
 
     def evaluate(self, sid: int, gains: dict[str, float]) -> dict[str, Any]:
-        """Run sample `sid`; never raises (an exception becomes status "error")."""
+        """Run sample `sid` alone; never raises (an exception becomes status "error")."""
         t0, c0 = time.perf_counter(), time.process_time()
-        cfg = self.config
         rec = error_record(sid, gains, None)
         try:
             loaded = self.with_gains(gains)
-            result = Runner(loaded).run(record_frames=False, abort=self.abort)
-            values = met.compute(result, loaded.windows)
-            cost = values[cfg.cost]
-            rec["metrics"] = json_safe(values)
-            rec["steps"] = result.steps
-            rec["cost"] = json_safe(float(cost))  # type: ignore[arg-type]
-            failed = [met.evaluate(c, values) for c in cfg.constraints]
-            failed = [c for c in failed if not c.passed]
-            if result.divergence is not None:
-                rec["status"], rec["reason"] = "diverged", str(result.divergence)
-            elif result.aborted is not None:
-                rec["status"], rec["reason"] = "infeasible", f"stopped early: {result.aborted}"
-            elif failed:
-                c = failed[0]
-                rec["status"] = "infeasible"
-                rec["reason"] = f"{c.name} = {_fmt(c.value)} violates {c.bound}"  # type: ignore[arg-type]
-            elif rec["cost"] is None:
-                rec["reason"] = f"cost {cfg.cost} is not finite"
-            else:
-                rec["status"], rec["feasible"] = "ok", True
+            result = Runner(loaded).run(record_frames=False, abort=single(self.abort))
+            self._fill(rec, result, loaded)
         except Exception as e:  # one bad sample must not kill the sweep
-            rec["status"], rec["reason"] = "error", f"{type(e).__name__}: {e}".replace("\n", " ")
-            rec["metrics"] = rec["cost"] = None
-            rec["feasible"] = False
+            _fail(rec, e)
         rec["wall_s"] = time.perf_counter() - t0
         rec["cpu_s"] = time.process_time() - c0  # below wall_s: the core was shared
         return rec
+
+    def evaluate_batch(self, tasks: list[tuple[int, dict[str, float]]]) -> list[dict[str, Any]]:
+        """Run the samples `tasks` ((id, gains) each), as lanes where the controller serves
+        them; never raises. Records in the order of `tasks`."""
+        if not self.lanes or len(tasks) == 1:
+            return [self.evaluate(sid, gains) for sid, gains in tasks]
+        out: dict[int, dict[str, Any]] = {}
+        groups: dict[tuple, list[tuple[int, dict[str, float], Loaded]]] = {}
+        for sid, gains in tasks:
+            try:
+                loaded = self.with_gains(gains)
+            except Exception:  # invalid gains: the single evaluation records why
+                out[sid] = self.evaluate(sid, gains)
+                continue
+            key = tuple(discrete_key(g) for g in loaded.gains.values())
+            groups.setdefault(key, []).append((sid, gains, loaded))
+        for members in groups.values():
+            t0, c0 = time.perf_counter(), time.process_time()
+            try:
+                runner = Runner(self.base, lanes=[ld.gains for _, _, ld in members])
+                results = runner.run_lanes(abort=self.abort)
+            except Exception:  # the lanes failed as a whole: one by one, each says why
+                for sid, gains, _ in members:
+                    out[sid] = self.evaluate(sid, gains)
+                continue
+            wall = (time.perf_counter() - t0) / len(members)
+            cpu = (time.process_time() - c0) / len(members)
+            for (sid, gains, loaded), result in zip(members, results, strict=True):
+                rec = error_record(sid, gains, None)
+                try:
+                    self._fill(rec, result, loaded)
+                except Exception as e:
+                    _fail(rec, e)
+                rec["wall_s"], rec["cpu_s"] = wall, cpu
+                out[sid] = rec
+        return [out[sid] for sid, _ in tasks]
+
+    def _fill(self, rec: dict[str, Any], result: Result, loaded: Loaded) -> None:
+        """The record of a finished run: metrics, cost, status and reason."""
+        cfg = self.config
+        values = met.compute(result, loaded.windows)
+        cost = values[cfg.cost]
+        rec["metrics"] = json_safe(values)
+        rec["steps"] = result.steps
+        rec["cost"] = json_safe(float(cost))  # type: ignore[arg-type]
+        failed = [met.evaluate(c, values) for c in cfg.constraints]
+        failed = [c for c in failed if not c.passed]
+        if result.divergence is not None:
+            rec["status"], rec["reason"] = "diverged", str(result.divergence)
+        elif result.aborted is not None:
+            rec["status"], rec["reason"] = "infeasible", f"stopped early: {result.aborted}"
+        elif failed:
+            c = failed[0]
+            rec["status"] = "infeasible"
+            rec["reason"] = f"{c.name} = {_fmt(c.value)} violates {c.bound}"  # type: ignore[arg-type]
+        elif rec["cost"] is None:
+            rec["reason"] = f"cost {cfg.cost} is not finite"
+        else:
+            rec["status"], rec["feasible"] = "ok", True
+
+
+def _fail(rec: dict[str, Any], e: Exception) -> None:
+    rec["status"], rec["reason"] = "error", f"{type(e).__name__}: {e}".replace("\n", " ")
+    rec["metrics"] = rec["cost"] = None
+    rec["feasible"] = False
 
 
 # ------------------------------------------------------------- per-process state (workers)
@@ -205,14 +269,17 @@ def _exit_with_parent(period_s: float = 1.0) -> None:
     threading.Thread(target=watch, name="mjsync-sweep-parent-watch", daemon=True).start()
 
 
-def run_local_task(sid: int, gains: dict[str, float]) -> dict[str, Any]:
+Task = tuple[int, dict[str, float]]
+
+
+def run_local_batch(tasks: list[Task]) -> list[dict[str, Any]]:
     assert _LOCAL is not None, "init_worker did not run in this process"
-    return _LOCAL.evaluate(sid, gains)
+    return _LOCAL.evaluate_batch(tasks)
 
 
-def run_config_task(config: EvalConfig, sid: int, gains: dict[str, float]) -> dict[str, Any]:
+def run_config_batch(config: EvalConfig, tasks: list[Task]) -> list[dict[str, Any]]:
     """The same evaluation for backends without an initializer (Ray tasks)."""
-    return context(config).evaluate(sid, gains)
+    return context(config).evaluate_batch(tasks)
 
 
 def error_record(sid: int, gains: dict[str, float], reason: str | None) -> dict[str, Any]:
