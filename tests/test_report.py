@@ -27,10 +27,10 @@ from mjsync.report.sweeps import describe, gains_match, read_sweep_status
 from mjsync.scenario import load
 
 SEED_NUMBERS = ("0.638", "0.569", "0.0863", "352", "500", "73.4")
-# the swept gains of ch2_sync_rise.yaml as they are now (the fake sweep's best equals them)
+# the swept gains of the RISE scenario Table 2-2 runs (the fake sweep's best equals them)
 RISE_GAINS = {
     k: v
-    for k, v in load(scenarios_dir() / "ch2_sync_rise.yaml").gains["f1"].model_dump().items()
+    for k, v in load(ch2.scenario_path(ch2.BY_KEY["rise"])).gains["f1"].model_dump().items()
     if k in ("k", "alpha1", "alpha2", "chi")
 }
 
@@ -72,6 +72,11 @@ def make_sweeps(root: Path) -> Path:
     lines.append(json.dumps(_record(2, 0.1)))
     (smc / "results.jsonl").write_text("\n".join(lines) + '\n{"id": 3, "gai')
     (smc / "sweep.yaml").write_text("spec:\n  name: ch2_smc\n  budget: 10000\n")
+    probe = root / "ch2_probe"  # a sweep of no method's: listed under "Other"
+    probe.mkdir()
+    (probe / "results.jsonl").write_text(json.dumps(_record(0, 0.03)) + "\n")
+    (probe / "sweep.yaml").write_text("spec:\n  name: ch2_probe\n  budget: 4\n")
+    (root / "ch2_empty").mkdir()  # no results: not listed
     return root
 
 
@@ -100,10 +105,7 @@ def built(tmp_path_factory: pytest.TempPathFactory) -> dict:
 
 @pytest.fixture(scope="module")
 def independent() -> dict[str, RunReport]:
-    return {
-        m.key: run(load(scenarios_dir() / f"{m.scenario}.yaml"), out=None, record=False)
-        for m in ch2.METHODS
-    }
+    return {m.key: run(load(ch2.scenario_path(m)), out=None, record=False) for m in ch2.METHODS}
 
 
 @pytest.fixture(scope="module")
@@ -152,9 +154,38 @@ def test_markdown_header_names_what_ran(built: dict, independent: dict) -> None:
     assert f"mjsync {__version__}" in md and "dt 1 ms" in md
     for m in ch2.METHODS:
         gains = ch2._gains_text(ch2.gains_of(independent[m.key].loaded))
-        assert f"{m.scenario}.yaml` | `{independent[m.key].loaded.spec.controller.type}`" in md
+        name = ch2.scenario_path(m).name
+        assert f"{name}` | `{independent[m.key].loaded.spec.controller.type}`" in md
         assert gains in md, gains
     assert "reconstruction" in md and "hand-tuned" in md
+
+
+def test_tuned_scenarios_are_run_where_they_exist() -> None:
+    for m in ch2.METHODS:
+        tuned = scenarios_dir() / f"{m.scenario}.yaml"
+        want = tuned if tuned.is_file() else scenarios_dir() / f"{m.hand}.yaml"
+        assert ch2.scenario_path(m) == want
+        assert (
+            load(scenarios_dir() / f"{m.hand}.yaml").spec.controller.type
+            == load(want).spec.controller.type
+        )
+    assert (scenarios_dir() / "ch2_sync_rise_tuned.yaml").is_file()
+
+
+def test_hand_tuned_table_and_acceptance_ratio(built: dict, numbers: dict) -> None:
+    md = built["md"]
+    ratio = ch2.rise_ratio(numbers)
+    assert ratio == numbers["rise"].J / min(numbers["nn"].J, numbers["smc"].J)
+    line = next(ln for ln in md.splitlines() if ln.startswith("- J(proposed) / min("))
+    assert f"= {ratio:.3g} " in line and "the seed: 0.152" in line, line
+    assert ("**met**" in line) == (ratio <= 0.5), line
+    table = md.split("What the tuning bought")[1].split("## Gain sweeps")[0]
+    for m in ch2.METHODS:
+        hand = run(load(scenarios_dir() / f"{m.hand}.yaml"), out=None, record=False)
+        cells = _row(table, m)
+        assert cells[1] == f"`{m.hand}`" and cells[2] == f"{hand.values['J']:.4g}", cells
+        assert cells[4].startswith(f"`{ch2.scenario_path(m).stem}`"), cells
+        assert cells[5] == f"{numbers[m.key].J:.4g}", cells
 
 
 def test_rankings_in_markdown_are_computed(built: dict, numbers: dict) -> None:
@@ -177,6 +208,14 @@ def test_sweep_summary_states(built: dict) -> None:
     assert smc[-1].startswith("no ("), smc
 
 
+def test_other_sweeps_are_listed(built: dict) -> None:
+    md = built["md"]
+    other = md.split("Other Chapter 2 sweeps")[1].split("## Figures")[0]
+    assert "ch2_probe`" in other and "partial: 1 of 4 (budget below the seed's 10000)" in other
+    assert "0.03 (#0: alpha = 10" in other
+    assert "ch2_empty" not in md and "ch2_smc`" not in other
+
+
 def test_report_leaves_the_sweep_folders_alone(built: dict) -> None:
     assert built["sweeps_after"] == built["sweeps_before"]
 
@@ -193,20 +232,21 @@ def test_unknown_chapter_exit_2_one_line(tmp_path: Path, capsys: pytest.CaptureF
 
 # ----------------------------------------------------------------------- the findings
 def test_sliding_mode_chatters_far_more_than_rise(numbers: dict) -> None:
-    # Measured (hand-tuned gains): power above 25 Hz, mean over followers, joint 1 / joint 2:
-    # sliding_mode 71.1 % / 99.8 %, rise 1.04 % / 4.32 %, i.e. 68.7x and 23.1x; nn_adaptive
-    # < 0.001 %. Asserted with margin: >= 5x on each joint.
+    # Measured on the scenarios the report runs (ch2.scenario_path; 2026-12-14: the tuned
+    # sliding mode and RISE, the hand-tuned NN): power above 25 Hz, mean over followers, joint
+    # 1 / joint 2: sliding_mode 92.3 % / 99.8 %, rise 4.61 % / 14.5 %, i.e. 20x and 6.9x;
+    # nn_adaptive < 0.001 %. Asserted with margin: >= 5x on each joint.
     smc, rise, nn = numbers["smc"], numbers["rise"], numbers["nn"]
     for j in range(2):
         assert smc.hf_fraction[j] >= 5 * rise.hf_fraction[j], (smc.hf_fraction, rise.hf_fraction)
         assert smc.hf_fraction[j] > 0.5
         assert nn.hf_fraction[j] < rise.hf_fraction[j]
-    assert min(smc.hf_rms) > 10 * max(rise.hf_rms)  # measured [36.1, 60.9] vs [2.37, 0.622] N m
+    assert min(smc.hf_rms) > 10 * max(rise.hf_rms)  # measured [86.8, 90.5] vs [5.23, 1.26] N m
 
 
 def test_nn_keeps_a_larger_residual_than_rise(numbers: dict) -> None:
-    # Measured: final_tracking_error nn 0.0671 vs rise 0.0359 rad; RMS over [9, 10] s 0.022 vs
-    # 0.0085 rad (the seed's Fig. 2-2a: [1] converges to a bounded residual).
+    # Measured (as above): final_tracking_error nn 0.0671 vs rise 0.0144 rad; RMS over [9, 10] s
+    # 0.022 vs 0.0058 rad (the seed's Fig. 2-2a: [1] converges to a bounded residual).
     nn, rise = numbers["nn"], numbers["rise"]
     assert nn.final_tracking_error > rise.final_tracking_error
     assert nn.residual_rms > rise.residual_rms

@@ -42,17 +42,21 @@ class Method:
     ref: str  # how the seed cites it
     label: str
     panel: str  # its panel in Figs. 2-2 .. 2-5
-    scenario: str  # packaged scenario name
+    scenario: str  # packaged scenario with the gains of the method's sweep (Table 2-2)
+    hand: str  # packaged scenario with hand-tuned gains (the sweep's base)
     sweep: str  # gain sweep name (its folder under the sweeps directory)
     seed_max_u: str  # Table 2-2, as printed (N m)
     seed_J: str
 
 
 METHODS: tuple[Method, ...] = (
-    Method("nn", "[1]", "NN-adaptive", "(a)", "ch2_sync_nn", "ch2_nn", "352", "0.638"),
-    Method("smc", "[2, Sec. IV]", "sliding mode", "(b)", "ch2_sync_smc", "ch2_smc", "500", "0.569"),
-    Method("rise", "proposed", "RISE", "(c)", "ch2_sync_rise", "ch2_rise", "73.4", "0.0863"),
-)
+    Method("nn", "[1]", "NN-adaptive", "(a)", scenario="ch2_sync_nn_tuned",
+           hand="ch2_sync_nn", sweep="ch2_nn", seed_max_u="352", seed_J="0.638"),
+    Method("smc", "[2, Sec. IV]", "sliding mode", "(b)", scenario="ch2_sync_smc_tuned",
+           hand="ch2_sync_smc", sweep="ch2_smc", seed_max_u="500", seed_J="0.569"),
+    Method("rise", "proposed", "RISE", "(c)", scenario="ch2_sync_rise_tuned",
+           hand="ch2_sync_rise", sweep="ch2_rise", seed_max_u="73.4", seed_J="0.0863"),
+)  # fmt: skip
 BY_KEY = {m.key: m for m in METHODS}
 
 
@@ -90,11 +94,23 @@ class MethodRun:
         return self.report.result
 
 
-def run_method(method: Method, scenarios: Path | None = None) -> MethodRun:
-    """Load the method's packaged scenario and run it (no files, no recording)."""
-    path = (scenarios or scenarios_dir()) / f"{method.scenario}.yaml"
-    loaded = load(path)
+def scenario_path(method: Method, scenarios: Path | None = None) -> Path:
+    """The scenario Table 2-2 runs for `method`: its tuned scenario (the gains of its sweep),
+    or, while there is none yet, its hand-tuned one."""
+    folder = scenarios or scenarios_dir()
+    tuned = folder / f"{method.scenario}.yaml"
+    return tuned if tuned.is_file() else folder / f"{method.hand}.yaml"
+
+
+def run_method(method: Method, path: Path | None = None) -> MethodRun:
+    """Load the method's scenario (`scenario_path` unless given) and run it (no files, no
+    recording)."""
+    loaded = load(path or scenario_path(method))
     return MethodRun(method, loaded, run(loaded, out=None, record=False))
+
+
+def is_tuned(r: MethodRun) -> bool:
+    return r.loaded.file.stem == r.method.scenario
 
 
 # ------------------------------------------------------------------------- the numbers
@@ -417,6 +433,31 @@ def sweep_rows(runs: Sequence[MethodRun], statuses: Mapping[str, SweepStatus]) -
     return rows
 
 
+OTHER_HEADER = ["sweep folder", "samples run / budget", "feasible", "best J (sample: gains)"]
+
+
+def other_rows(others: Sequence[SweepStatus]) -> list[list[str]]:
+    rows = []
+    for s in others:
+        feas = "n/a"
+        if s.feasible_fraction is not None:
+            feas = f"{100 * s.feasible_fraction:.1f} % ({s.counts.get('ok', 0)} of {s.samples})"
+        best = "n/a"
+        if s.best is not None:
+            best = f"{fmt(s.best['cost'])} (#{s.best['id']}: {_gains_text(s.best['gains'])})"
+        rows.append([f"`{_shown(s.folder)}`", describe(s), feas, best])
+    return rows
+
+
+def other_sweeps(sweeps: Path) -> list[SweepStatus]:
+    """The ch2_* sweep folders under `sweeps` that belong to no method (read only)."""
+    mine = {m.sweep for m in METHODS}
+    if not sweeps.is_dir():
+        return []
+    found = [read_sweep_status(f) for f in sorted(sweeps.glob("ch2_*")) if f.is_dir()]
+    return [s for s in found if s.folder.name not in mine and s.state != "none"]
+
+
 SWEEP_HEADER = [
     "method",
     "sweep folder",
@@ -427,12 +468,55 @@ SWEEP_HEADER = [
 ]
 
 
+RISE_RATIO_TARGET = 0.5  # J(RISE) <= 0.5 min(J(NN), J(SMC)): the seed's margin, loosely
+
+
+def rise_ratio(numbers: Mapping[str, MethodNumbers]) -> float:
+    """J(proposed) / min(J([1]), J([2, Sec. IV]))."""
+    return _ratio(numbers["rise"].J, min(numbers["nn"].J, numbers["smc"].J))
+
+
+HAND_HEADER = [
+    "method",
+    "hand-tuned scenario",
+    "J",
+    "max‖u‖ (N m)",
+    "Table 2-2 scenario",
+    "J",
+    "max‖u‖ (N m)",
+]
+
+
+def hand_rows(
+    runs: Sequence[MethodRun],
+    numbers: Mapping[str, MethodNumbers],
+    hand: Mapping[str, MethodNumbers],
+) -> list[list[str]]:
+    rows = []
+    for r in runs:
+        m, n, h = r.method, numbers[r.method.key], hand[r.method.key]
+        rows.append(
+            [
+                f"{m.ref} {m.label}",
+                f"`{m.hand}`",
+                fmt(h.J),
+                fmt(h.max_u_norm),
+                f"`{r.loaded.file.stem}`" + ("" if is_tuned(r) else " (the same: no tuned one)"),
+                fmt(n.J),
+                fmt(n.max_u_norm),
+            ]
+        )
+    return rows
+
+
 def render_markdown(
     runs: Sequence[MethodRun],
     numbers: Mapping[str, MethodNumbers],
+    hand: Mapping[str, MethodNumbers],
     statuses: Mapping[str, SweepStatus],
     figures: Sequence[str],
     commit: tuple[str | None, bool],
+    others: Sequence[SweepStatus] = (),
 ) -> str:
     """The text of ch2.md (figures given as paths relative to it)."""
     L = runs[0].loaded
@@ -494,18 +578,47 @@ def render_markdown(
             f"- by {rk.metric}: seed {_order(rk.seed, seed_v)}; ours {_order(rk.ours, ours_v)}"
             f": {verdict}"
         )
+    ratio = rise_ratio(numbers)
+    seed_ratio = float(BY_KEY["rise"].seed_J) / min(float(BY_KEY[k].seed_J) for k in ("nn", "smc"))
+    lines += [
+        f"- J(proposed) / min(J([1]), J([2, Sec. IV])) = {fmt(ratio, 3)} (the seed: "
+        f"{fmt(seed_ratio, 3)}; mjsync's acceptance asks ≤ {RISE_RATIO_TARGET:g}): "
+        + ("**met**" if ratio <= RISE_RATIO_TARGET else "**not met**"),
+    ]
+    hand_tuned = [r.method for r in runs if not is_tuned(r)]
+    provenance = (
+        "every method runs with the gains of its sweep's best feasible sample"
+        if not hand_tuned
+        else "the gains of "
+        + ", ".join(f"{m.ref}" for m in hand_tuned)
+        + " are still hand-tuned (no tuned scenario yet), the others' are their sweep's best"
+    )
     lines += [
         "",
         "The comparison laws are reconstructions of [1] and [2, Sec. IV] (see the docstrings "
         "of `mjsync/controllers/nn_adaptive.py` and `sliding_mode.py`), the network topology "
-        "of Fig. 2-1 is assumed, and our gains are hand-tuned until the 10,000-sample sweeps "
-        "below finish (README, reproduction notes): a disagreement is a finding to explain, "
-        "not forced away.",
+        f"of Fig. 2-1 is assumed, and {provenance} (README, reproduction notes): a "
+        "disagreement is a finding to explain, not forced away.",
+        "",
+        "What the tuning bought: the hand-tuned scenarios (the sweeps' bases) beside the "
+        "scenarios Table 2-2 runs.",
+        "",
+    ]
+    lines += _md_table(HAND_HEADER, hand_rows(runs, numbers, hand))
+    lines += [
         "",
         "## Gain sweeps (the seed's 10,000-sample protocol)",
         "",
     ]
     lines += _md_table(SWEEP_HEADER, sweep_rows(runs, statuses))
+    if others:
+        lines += [
+            "",
+            "Other Chapter 2 sweeps in the same folder (probes, superseded runs; their sweep "
+            "files and folders say what they are):",
+            "",
+        ]
+        lines += _md_table(OTHER_HEADER, other_rows(others))
     lines += ["", "## Figures", ""]
     for (stem, caption, _, _), rel in zip(FIGURES, figures, strict=True):
         lines += [
@@ -623,13 +736,21 @@ def build(out: Path, sweeps: Path) -> Built:
     """Run the three scenarios, write `out/ch2.md` and `out/ch2/fig2-{2..5}.png`."""
     runs = [run_method(m) for m in METHODS]
     numbers = {r.method.key: method_numbers(r.result, r.loaded.windows) for r in runs}
+    hand = {}
+    for r in runs:
+        key = r.method.key
+        if is_tuned(r):
+            h = run_method(r.method, scenario_path(r.method).parent / f"{r.method.hand}.yaml")
+            hand[key] = method_numbers(h.result, h.loaded.windows)
+        else:
+            hand[key] = numbers[key]
     statuses = {m.key: read_sweep_status(sweeps / m.sweep) for m in METHODS}
     out.mkdir(parents=True, exist_ok=True)
     figs = write_figures(runs, out / "ch2")
     rel = [f"ch2/{p.name}" for p in figs]
     commit = git_commit(Path(__file__).resolve().parents[2])
     md = out / "ch2.md"
-    md.write_text(render_markdown(runs, numbers, statuses, rel, commit))
+    md.write_text(render_markdown(runs, numbers, hand, statuses, rel, commit, other_sweeps(sweeps)))
     lines = ["ch2: Table 2-2, seed vs ours"]
     widths = [26, 8, 8, 7, 8, 15, 9]
     head = ["method", "seed|u|", "ours|u|", "seed J", "ours J", "ours max|u|", "final err"]
@@ -646,6 +767,15 @@ def build(out: Path, sweeps: Path) -> Built:
         lines.append(
             f"  ranking by {rk.metric}: {'agrees' if rk.agrees else 'DISAGREES'} with the seed"
         )
+    ratio = rise_ratio(numbers)
+    lines.append(
+        f"  J(RISE) / min(J(NN), J(SMC)) = {fmt(ratio, 3)}: "
+        + ("met" if ratio <= RISE_RATIO_TARGET else "NOT MET")
+        + f" (<= {RISE_RATIO_TARGET:g})"
+    )
+    for r in runs:
+        if not is_tuned(r):
+            lines.append(f"  {r.method.ref}: no {r.method.scenario}.yaml yet, ran {r.method.hand}")
     files = [md, *figs]
     lines.append("  wrote " + ", ".join(str(f) for f in files))
     return Built(files, lines)
