@@ -33,9 +33,11 @@ gains:
   # 15 and 400; reports/sweeps/ch2_rise_first/) found its best, #2931 (alpha1 = 4.0,
   # alpha2 = 14.3, chi = 392), against those two tops, and a grid past them
   # (sweeps/ch2_rise_edges.yaml) lowered J from 0.0256 to 0.0178 at alpha2 = 70, chi = 600:
-  # alpha2 now reaches 150 and chi 2000. alpha1's best lay inside its range.
+  # alpha2 now reaches 300 (a grid at k = 55, alpha1 = 4, chi = 600 gave J = 0.0139 at
+  # alpha2 = 150, and every alpha2 = 300 broke the effort bound) and chi 2000. alpha1's best
+  # lay inside its range.
   alpha1: {low: 0.6, high: 15, scale: log}
-  alpha2: {low: 0.6, high: 150, scale: log}
+  alpha2: {low: 0.6, high: 300, scale: log}
   # chi of (2-14), uniform: the robust sgn term. (2-29) bounds it below by the disturbance
   # bounds of Table 2-1 (1-5 N m) times network factors; 0 (no sgn term) is included to show
   # what the term buys: chi = 0 corners have J of 1 to 10, chi = 400 corners down to 0.3.
