@@ -1,10 +1,11 @@
 """Sweep throughput with 1 worker against N workers on the same samples, in one run.
 
-    python benchmarks/bench_sweep.py [SWEEP.yaml] [--budget 12] [--workers 2] [--repeats 3]
-                                     [--backend local]
+    python benchmarks/bench_sweep.py [SWEEP.yaml] [--budget 128] [--batch 16] [--workers 2]
+                                     [--repeats 3] [--backend local]
 
 Runs samples 0 .. budget-1 of the sweep (default: the seed's Sec. 2.4 RISE sweep,
-scenarios/sweeps/ch2_rise.yaml, 10 s per sample) with 1 worker and with `--workers`, alternately
+scenarios/sweeps/ch2_rise.yaml, 10 s per sample), in batches of `--batch` lanes (the same for
+both, so that the ratio is the pool's alone), with 1 worker and with `--workers`, alternately
 `--repeats` times (the machine's background load drifts; alternating exposes both settings to
 it alike), each into a fresh temporary folder. For every repeat it prints samples/s for both
 (wall time of the whole `run_sweep`, pool start-up included), their ratio, the parallel
@@ -35,13 +36,19 @@ TIMES = ("wall_s", "cpu_s")
 
 
 def measure(
-    sweep_file: Path, budget: int, workers: int, backend: str
+    sweep_file: Path, budget: int, workers: int, backend: str, batch: int
 ) -> tuple[float, float, float, dict[int, dict]]:
     sweep = load_sweep(sweep_file, budget=budget)
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
         outcome = run_sweep(
-            sweep, Path(tmp), backend=backend, workers=workers, progress=io.StringIO(), tty=False
+            sweep,
+            Path(tmp),
+            backend=backend,
+            workers=workers,
+            progress=io.StringIO(),
+            tty=False,
+            batch=batch,
         )
         wall = time.perf_counter() - t0
     busy = sum(r["wall_s"] for r in outcome.records.values())
@@ -52,19 +59,23 @@ def measure(
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("sweep", nargs="?", default=str(ROOT / "scenarios/sweeps/ch2_rise.yaml"))
-    ap.add_argument("--budget", type=int, default=12)
+    ap.add_argument("--budget", type=int, default=128)
+    ap.add_argument("--batch", type=int, default=16)
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--backend", choices=("local", "ray"), default="local")
     args = ap.parse_args()
     sweep_file = Path(args.sweep)
-    print(f"sweep {sweep_file.name}: {args.budget} samples, backend {args.backend}")
+    print(
+        f"sweep {sweep_file.name}: {args.budget} samples in batches of {args.batch}, "
+        f"backend {args.backend}"
+    )
     ratios, equal = [], True
     for rep in range(args.repeats):
         rows = []
         records = []
         for w in (1, args.workers):
-            wall, busy, cpu, recs = measure(sweep_file, args.budget, w, args.backend)
+            wall, busy, cpu, recs = measure(sweep_file, args.budget, w, args.backend, args.batch)
             rows.append((w, wall, busy, cpu))
             records.append(
                 {k: {x: v for x, v in r.items() if x not in TIMES} for k, r in recs.items()}

@@ -244,12 +244,34 @@ def test_sliding_mode_chatters_far_more_than_rise(numbers: dict) -> None:
     assert min(smc.hf_rms) > 10 * max(rise.hf_rms)  # measured [86.8, 90.5] vs [5.23, 1.26] N m
 
 
-def test_nn_keeps_a_larger_residual_than_rise(numbers: dict) -> None:
-    # Measured (as above): final_tracking_error nn 0.0671 vs rise 0.0144 rad; RMS over [9, 10] s
-    # 0.022 vs 0.0058 rad (the seed's Fig. 2-2a: [1] converges to a bounded residual).
-    nn, rise = numbers["nn"], numbers["rise"]
+@pytest.fixture(scope="module")
+def hand_numbers() -> dict[str, ch2.MethodNumbers]:
+    """The numbers of the hand-tuned scenarios (the sweeps' bases)."""
+    out = {}
+    for m in ch2.METHODS:
+        r = run(load(scenarios_dir() / f"{m.hand}.yaml"), out=None, record=False)
+        out[m.key] = ch2.method_numbers(r.result, r.loaded.windows)
+    return out
+
+
+def test_hand_tuned_nn_keeps_a_larger_residual_than_rise(hand_numbers: dict) -> None:
+    # Measured (hand-tuned gains): final_tracking_error nn 0.0671 vs rise 0.0359 rad; RMS over
+    # [9, 10] s 0.022 vs 0.0085 rad (the seed's Fig. 2-2a: [1] converges to a bounded
+    # residual). With the tuned gains this no longer holds (next test).
+    nn, rise = hand_numbers["nn"], hand_numbers["rise"]
     assert nn.final_tracking_error > rise.final_tracking_error
     assert nn.residual_rms > rise.residual_rms
+
+
+def test_residual_claim_is_the_numbers_verdict(built: dict, numbers: dict) -> None:
+    """The report checks the seed's Fig. 2-2a claim against the scenarios it runs and says
+    agrees or disagrees as the numbers do (tuned, 2026-12-14: RMS over [9, 10] s NN 0.0015,
+    sliding mode 0.0008, RISE 0.0058 rad: it disagrees)."""
+    claim = next(c for c in ch2.seed_claims(numbers) if c.figure == "2-2a")
+    worst = max(numbers, key=lambda k: numbers[k].residual_rms)
+    assert claim.agrees == (worst == "nn")
+    line = next(ln for ln in built["md"].splitlines() if ln.startswith("- Fig. 2-2a, seed:"))
+    assert ("**disagrees**" in line) == (worst != "nn"), line
 
 
 def test_table_rows_match_metrics(numbers: dict, independent: dict) -> None:
