@@ -232,16 +232,16 @@ def test_unknown_chapter_exit_2_one_line(tmp_path: Path, capsys: pytest.CaptureF
 
 # ----------------------------------------------------------------------- the findings
 def test_sliding_mode_chatters_far_more_than_rise(numbers: dict) -> None:
-    # Measured on the scenarios the report runs (ch2.scenario_path; 2026-12-14: the tuned
-    # sliding mode and RISE, the hand-tuned NN): power above 25 Hz, mean over followers, joint
-    # 1 / joint 2: sliding_mode 92.3 % / 99.8 %, rise 4.61 % / 14.5 %, i.e. 20x and 6.9x;
-    # nn_adaptive < 0.001 %. Asserted with margin: >= 5x on each joint.
+    # Measured on the scenarios the report runs (ch2.scenario_path; 2026-12-14: all three
+    # tuned): power above 25 Hz, mean over followers, joint 1 / joint 2: sliding_mode 92.3 % /
+    # 99.8 %, rise 2.18 % / 6.72 %, i.e. 42x and 15x; nn_adaptive < 0.001 %. Asserted with
+    # margin: >= 5x on each joint.
     smc, rise, nn = numbers["smc"], numbers["rise"], numbers["nn"]
     for j in range(2):
         assert smc.hf_fraction[j] >= 5 * rise.hf_fraction[j], (smc.hf_fraction, rise.hf_fraction)
         assert smc.hf_fraction[j] > 0.5
         assert nn.hf_fraction[j] < rise.hf_fraction[j]
-    assert min(smc.hf_rms) > 10 * max(rise.hf_rms)  # measured [86.8, 90.5] vs [5.23, 1.26] N m
+    assert min(smc.hf_rms) > 10 * max(rise.hf_rms)  # measured [86.8, 90.5] vs [3.48, 0.80] N m
 
 
 @pytest.fixture(scope="module")
@@ -266,7 +266,7 @@ def test_hand_tuned_nn_keeps_a_larger_residual_than_rise(hand_numbers: dict) -> 
 def test_residual_claim_is_the_numbers_verdict(built: dict, numbers: dict) -> None:
     """The report checks the seed's Fig. 2-2a claim against the scenarios it runs and says
     agrees or disagrees as the numbers do (tuned, 2026-12-14: RMS over [9, 10] s NN 0.0015,
-    sliding mode 0.0008, RISE 0.0058 rad: it disagrees)."""
+    sliding mode 0.0008, RISE 0.0022 rad: it disagrees)."""
     claim = next(c for c in ch2.seed_claims(numbers) if c.figure == "2-2a")
     worst = max(numbers, key=lambda k: numbers[k].residual_rms)
     assert claim.agrees == (worst == "nn")

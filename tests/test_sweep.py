@@ -423,7 +423,7 @@ def test_packaged_sweep_files_load(path: Path) -> None:
 REPORTS = Path(__file__).resolve().parents[1] / "reports" / "sweeps"
 # tuned scenario -> the sweep whose best feasible sample it carries
 TUNED = {
-    "ch2_sync_rise_tuned": "ch2_rise_first",
+    "ch2_sync_rise_tuned": "ch2_rise",
     "ch2_sync_smc_tuned": "ch2_smc",
     "ch2_sync_nn_tuned": "ch2_nn",
 }
