@@ -5,8 +5,8 @@
 # [2, 10] s. Both windows are the base scenario's `metrics:` section.
 #   mjsync sweep scenarios/sweeps/ch2_rise.yaml --budget 20    # a first look
 #   mjsync sweep scenarios/sweeps/ch2_rise.yaml --resume       # all 10,000, resumable
-# A feasible sample simulates 10 s (about 1.3-2 s of one core of the 2-core development
-# machine); an infeasible one usually stops within its first second.
+# A feasible sample simulates 10 s (about 0.4 s of one core of the 2-core development machine
+# in batches of lanes); an infeasible one usually stops within its first second.
 schema_version: 1
 name: ch2_rise
 description: >
