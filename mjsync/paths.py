@@ -42,3 +42,16 @@ def resolve_scenario(arg: str | Path) -> Path:
     if packaged.exists():
         return packaged
     return p  # let the loader report the missing file with its name
+
+
+def resolve_sweep(arg: str | Path) -> Path:
+    """A sweep file given as a path, or as the name of a packaged sweep (`ch2_rise`: the file
+    scenarios/sweeps/ch2_rise.yaml of the checkout or the installed package)."""
+    p = Path(arg)
+    if p.exists():
+        return p
+    stem = p.name[:-5] if p.name.endswith(".yaml") else p.name
+    packaged = scenarios_dir() / "sweeps" / f"{stem}.yaml"
+    if len(p.parts) == 1 and packaged.exists():
+        return packaged
+    return p  # let the loader report the missing file with its name

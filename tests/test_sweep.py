@@ -408,6 +408,15 @@ def test_every_table_2_2_law_has_a_protocol_sweep() -> None:
     assert {p.stem for p in SWEEP_FILES} >= PROTOCOL
 
 
+def test_packaged_sweeps_by_name(tmp_path: Path, monkeypatch, capsys) -> None:
+    """`mjsync sweep ch2_smc` finds the packaged sweep file from any directory."""
+    monkeypatch.chdir(tmp_path)
+    assert load_sweep("ch2_smc").file == scenarios_dir() / "sweeps" / "ch2_smc.yaml"
+    assert main(["sweep", "no_such_sweep", "--budget", "1"]) == 2
+    err = capsys.readouterr().err
+    assert "no_such_sweep" in err and err.count("\n") == 1, err
+
+
 @pytest.mark.parametrize("path", SWEEP_FILES, ids=lambda p: p.stem)
 def test_packaged_sweep_files_load(path: Path) -> None:
     """Every shipped sweep file is valid against its base scenario's controller; the protocol

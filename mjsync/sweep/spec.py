@@ -40,7 +40,7 @@ from pydantic import Field, ValidationError
 
 from mjsync import metrics as met
 from mjsync.controllers import CONTROLLERS
-from mjsync.paths import resolve_scenario
+from mjsync.paths import resolve_scenario, resolve_sweep
 from mjsync.rng import stream
 from mjsync.scenario import (
     CheckSpec,
@@ -287,9 +287,10 @@ def parse_sweep(raw: Any, file: Path) -> SweepSpec:
 
 
 def load_sweep(path: str | Path, budget: int | None = None) -> Sweep:
-    """Read and validate a sweep file and its base scenario. `budget` overrides the file's
-    (samples 0 .. budget-1; a grid is capped at its size)."""
-    file = Path(path)
+    """Read and validate a sweep file (a path, or a packaged sweep's name such as `ch2_rise`)
+    and its base scenario. `budget` overrides the file's (samples 0 .. budget-1; a grid is
+    capped at its size)."""
+    file = resolve_sweep(path)
     spec = parse_sweep(read_yaml(file), file)
     base_file = _resolve_base(file, spec.base)
     base = load(base_file)
