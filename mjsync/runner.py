@@ -212,6 +212,10 @@ class Runner:
         self.datas = [self.world.data] + [
             copy.copy(self.world.data) for _ in range(self.n_lanes - 1)
         ]
+        # Per lane: MjData and the views into its memory the loop uses (valid while it lives).
+        self._views = [
+            (d, d.qpos, d.qvel, d.qfrc_applied, d.ctrl, d.warning[_BADQACC]) for d in self.datas
+        ]
         g = loaded.graph
         self._a = {i: g.neighbours(i) for i in g.followers}
         self._b = {i: g.pins(i) for i in g.followers}
@@ -250,14 +254,16 @@ class Runner:
     # -- one control step ---------------------------------------------------------------
     def sense(self) -> tuple[np.ndarray, np.ndarray]:
         """The followers' (q, q'): (agents, m) each, or (lanes, agents, m) with lanes."""
-        qadr, dadr = self._qadr, self._dadr
         if not self.lane_mode:
             d = self.world.data
-            return d.qpos[qadr], d.qvel[dadr]
-        return (
-            np.stack([d.qpos[qadr] for d in self.datas]),
-            np.stack([d.qvel[dadr] for d in self.datas]),
-        )
+            return d.qpos[self._qadr], d.qvel[self._dadr]
+        return self._sense_lanes()
+
+    def _sense_lanes(self) -> tuple[np.ndarray, np.ndarray]:
+        """(q, q') of every lane, (lanes, agents, m) each: fresh copies."""
+        qadr, dadr = self._qadr, self._dadr
+        views = self._views
+        return np.stack([v[1][qadr] for v in views]), np.stack([v[2][dadr] for v in views])
 
     def broadcast_leaders(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         qs, qds = [], []
@@ -377,9 +383,10 @@ class Runner:
         n_ctrl = round(tspec.duration / self.dt_control)
         nA, nL, dim = len(L.followers), len(L.leaders), L.plant.m
         T = np.zeros(n_ctrl)
-        Q, QD, U, D = (np.zeros((n_ctrl, B, nA, dim)) for _ in range(4))
+        Q, QD, U = (np.zeros((n_ctrl, B, nA, dim)) for _ in range(3))
+        D = np.zeros((n_ctrl, nA, dim))  # the disturbance is the same in every lane
         QL, QDL = (np.zeros((n_ctrl, nL, dim)) for _ in range(2))
-        D_flat = D.reshape(n_ctrl, B, nA * dim)
+        D_flat = D.reshape(n_ctrl, nA * dim)
         frame_dt = 1.0 / L.spec.record.rate_hz
         ft, fx, fq, fl = [], [], [], []
         next_frame = 0.0
@@ -388,12 +395,10 @@ class Runner:
         done = [0] * B  # control steps recorded per lane
         steps = [0] * B  # physics steps per lane
         active = list(range(B))
-        # Loop invariants: MjData's arrays are views into MuJoCo's memory (valid for the run).
-        views = [
-            (d, d.qpos, d.qvel, d.qfrc_applied, d.ctrl, d.warning[_BADQACC]) for d in self.datas
-        ]
-        qadr, dadr, act = self._qadr, self._dadr, self._act
-        dadr_flat = dadr.reshape(-1)
+        views = self._views
+        sense = self._sense_lanes
+        act = self._act
+        dadr_flat = self._dadr.reshape(-1)
         bound = L.spec.divergence.max_abs_state
         leaders = [(name, traj, li) for li, (name, traj) in enumerate(L.leaders.items())]
         send = self.network.broadcast_frozen
@@ -402,9 +407,7 @@ class Runner:
         control = self._control
         disturbance = self._disturbance
         d0 = self.datas[0]
-        # the sensed state (fresh copies), also checked below
-        q = np.stack([v[1][qadr] for v in views])
-        qd = np.stack([v[2][dadr] for v in views])
+        q, qd = sense()  # fresh copies, also checked below
         t0 = time.perf_counter()
         with np.errstate(all="ignore"):  # a diverging lane's numbers are caught, not warned
             for k in range(n_ctrl):
@@ -439,14 +442,13 @@ class Runner:
                     vals = disturbance((k * n_sub + sub) * dt)
                     neg = [-v for v in vals]
                     if sub == 0:
-                        D_flat[k, :] = vals
+                        D_flat[k] = vals
                     for b in active:
                         v = views[b]
                         v[3][dadr_flat] = neg
                         step(model, v[0])
                         steps[b] += 1
-                q = np.stack([v[1][qadr] for v in views])
-                qd = np.stack([v[2][dadr] for v in views])
+                q, qd = sense()
                 # fast divergence check (the state is finite and within bound, MuJoCo is happy);
                 # anything else goes to _check, which tells why (or clears a false alarm).
                 ok = (np.abs(q) <= bound).all(axis=(1, 2)) & (np.abs(qd) <= bound).all(axis=(1, 2))
@@ -480,7 +482,7 @@ class Runner:
                     q=Q[:n, b],
                     qd=QD[:n, b],
                     u=U[:n, b],
-                    d=D[:n, b],
+                    d=D[:n],
                     q_leaders=QL[:n],
                     qd_leaders=QDL[:n],
                     frames=frames if b == 0 else None,
