@@ -408,20 +408,29 @@ def _order(keys: Sequence[str], values: Mapping[str, str]) -> str:
     return " < ".join(f"{BY_KEY[k].ref} ({values[k]})" for k in keys)
 
 
+def _feasible_text(s: SweepStatus) -> str:
+    """ "71.0 % (7100 of 10000)", or n/a for a sweep with no results."""
+    if s.state == "none" or s.feasible_fraction is None:
+        return "n/a"
+    return f"{100 * s.feasible_fraction:.1f} % ({s.counts.get('ok', 0)} of {s.samples})"
+
+
+def _best_text(s: SweepStatus) -> str:
+    """The best feasible sample as "J (#id: gains)", or n/a."""
+    if s.best is None:
+        return "n/a"
+    return f"{fmt(s.best['cost'])} (#{s.best['id']}: {_gains_text(s.best['gains'])})"
+
+
 def sweep_rows(runs: Sequence[MethodRun], statuses: Mapping[str, SweepStatus]) -> list[list[str]]:
     """The sweep summary, one row per method: sweep folder, state, feasible fraction, best J
     and its gains, whether the scenario's gains are the best's."""
     rows = []
     for r in runs:
         m, s = r.method, statuses[r.method.key]
-        feas = "n/a"
-        if s.state != "none" and s.feasible_fraction is not None:
-            feas = f"{100 * s.feasible_fraction:.1f} % ({s.counts.get('ok', 0)} of {s.samples})"
-        best = "n/a"
         same = "n/a (no sweep results yet)" if s.state == "none" else "n/a (no feasible sample)"
         if s.best is not None:
             g = s.best["gains"]
-            best = f"{fmt(s.best['cost'])} (#{s.best['id']}: {_gains_text(g)})"
             tuned = gains_of(r.loaded)
             flat = tuned if not any(isinstance(v, Mapping) for v in tuned.values()) else {}
             ok, differ = gains_match(flat, g)
@@ -429,7 +438,16 @@ def sweep_rows(runs: Sequence[MethodRun], statuses: Mapping[str, SweepStatus]) -
             if s.state == "partial":
                 same += ", best so far"
         state = describe(s) + (f"; {s.note}" if s.note else "")
-        rows.append([f"{m.ref} {m.label}", f"`{_shown(s.folder)}`", state, feas, best, same])
+        rows.append(
+            [
+                f"{m.ref} {m.label}",
+                f"`{_shown(s.folder)}`",
+                state,
+                _feasible_text(s),
+                _best_text(s),
+                same,
+            ]
+        )
     return rows
 
 
@@ -437,16 +455,9 @@ OTHER_HEADER = ["sweep folder", "samples run / budget", "feasible", "best J (sam
 
 
 def other_rows(others: Sequence[SweepStatus]) -> list[list[str]]:
-    rows = []
-    for s in others:
-        feas = "n/a"
-        if s.feasible_fraction is not None:
-            feas = f"{100 * s.feasible_fraction:.1f} % ({s.counts.get('ok', 0)} of {s.samples})"
-        best = "n/a"
-        if s.best is not None:
-            best = f"{fmt(s.best['cost'])} (#{s.best['id']}: {_gains_text(s.best['gains'])})"
-        rows.append([f"`{_shown(s.folder)}`", describe(s), feas, best])
-    return rows
+    return [
+        [f"`{_shown(s.folder)}`", describe(s), _feasible_text(s), _best_text(s)] for s in others
+    ]
 
 
 def other_sweeps(sweeps: Path) -> list[SweepStatus]:
@@ -740,7 +751,7 @@ def build(out: Path, sweeps: Path) -> Built:
     for r in runs:
         key = r.method.key
         if is_tuned(r):
-            h = run_method(r.method, scenario_path(r.method).parent / f"{r.method.hand}.yaml")
+            h = run_method(r.method, scenarios_dir() / f"{r.method.hand}.yaml")
             hand[key] = method_numbers(h.result, h.loaded.windows)
         else:
             hand[key] = numbers[key]
