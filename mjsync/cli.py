@@ -87,7 +87,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
     for loaded in _load_all(args.scenarios, None):
         s = loaded.spec
         print(
-            f"{loaded.file}: ok ({s.name}: {len(s.agents)} x {s.plant.kind}, "
+            f"{loaded.file}: ok ({s.name}: {len(loaded.followers)} x {s.plant.kind}, "
             f"controller {s.controller.type}, {len(s.checks)} checks)"
         )
     return EXIT_OK

@@ -54,13 +54,13 @@ def run(loaded: Loaded, out: Path | None, record: bool = True) -> RunReport:
     """Simulate `loaded`; write metrics.json, trajectory.npz (and recording.rrd) into `out`."""
     t0 = time.perf_counter()
     runner = Runner(loaded)
-    result = runner.run(record_frames=record and out is not None)
+    result = runner.run(record_frames=record and out is not None)[0]
     values = met.compute(result, loaded.windows)
     checks = [met.evaluate(c, values) for c in loaded.spec.checks]
     report = RunReport(loaded, result, values, checks, wall_time_s=0.0)
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
-        write_npz(out / "trajectory.npz", result.arrays())
+        write_npz(out / "trajectory.npz", result.arrays(loaded.spec.record.every))
         report.files.append(out / "trajectory.npz")
         if record and result.frames is not None:
             write_recording(out / "recording.rrd", runner, result)

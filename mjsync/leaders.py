@@ -6,8 +6,8 @@ generalized coordinate (see :mod:`mjsync.expr`), e.g. ``["2*sin(2*t)", "cos(3*t)
 seed's Assumption 2.4 needs q_L in C^2 with bounded derivatives, and the controllers use
 q_L, q_L' and q_L'' (the leader broadcasts {"q", "qd", "qdd"}), so the derivatives are exact
 symbolic ones, built once when the trajectory is made, never finite differences.
-(``abs`` is accepted by the expression language but is not C^2 where its argument crosses
-zero; its second derivative is taken as 0 there.)
+(``abs``, ``min``, ``max``, ``step`` and ``where`` are accepted by the expression language but
+make q_L only piecewise smooth; its derivatives are then taken piecewise, ignoring the jumps.)
 """
 
 from __future__ import annotations
@@ -47,13 +47,10 @@ class LeaderTrajectory(Protocol):
 class ExprTrajectory:
     """A virtual leader q_L(t) given by one expression in t per coordinate."""
 
-    __slots__ = ("_d1", "_d2", "_value", "expr")
+    __slots__ = ("expr",)
 
     def __init__(self, expr: VectorExpr) -> None:
         self.expr = expr
-        self._value = expr.value
-        self._d1 = expr.d1
-        self._d2 = expr.d2
 
     @classmethod
     def from_strings(cls, texts: Sequence[str | float | int]) -> ExprTrajectory:
@@ -65,13 +62,10 @@ class ExprTrajectory:
         return self.expr.dim
 
     def state(self, t: float) -> LeaderState:
-        """(q_L, q_L', q_L'') at time t (s)."""
-        return LeaderState(self._value(t), self._d1(t), self._d2(t))
-
-    def state_values(self, t: float) -> list[float]:
-        """q_L, q_L', q_L'' at time t concatenated into one list of 3 * dim floats (no arrays
-        built: the loop makes one read-only block of them for the leader's message)."""
-        return self.expr.state_values(t)
+        """(q_L, q_L', q_L'') at time t (s), from one evaluation (the same bits as
+        :meth:`sample` at t)."""
+        q, qd, qdd = self.expr.sample(np.array([t], dtype=float))
+        return LeaderState(q[0], qd[0], qdd[0])
 
     def sample(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(q, qd, qdd) at every element of the 1-D array t, each of shape (len(t), dim)."""

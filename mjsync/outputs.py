@@ -50,6 +50,22 @@ def write_json(path: Path, data: dict[str, Any]) -> None:
     tmp.replace(path)
 
 
+def poses(model: mujoco.MjModel, qpos: np.ndarray, qadr: np.ndarray | None = None):
+    """Body poses (xpos (F, nbody, 3), xquat (F, nbody, 4)) of `model` at each row of qpos
+    (F, nq), or at rows of generalized coordinates written to qpos[qadr]."""
+    d = mujoco.MjData(model)
+    xpos = np.zeros((len(qpos), model.nbody, 3))
+    xquat = np.zeros((len(qpos), model.nbody, 4))
+    for f, row in enumerate(qpos):
+        if qadr is None:
+            d.qpos[:] = row
+        else:
+            d.qpos[qadr] = row
+        mujoco.mj_kinematics(model, d)
+        xpos[f], xquat[f] = d.xpos, d.xquat
+    return xpos, xquat
+
+
 def write_recording(path: Path, runner: Runner, result: Result) -> None:
     """Rerun recording of the run: poses of every body, the leaders' ghosts, the network, and
     time series of tracking errors and efforts (see mjsync.record)."""
@@ -62,29 +78,25 @@ def write_recording(path: Path, runner: Runner, result: Result) -> None:
     ghosts = []
     for k, name in enumerate(result.leaders):
         gm, qadr = ghost_model(world.plant, world.ghost_bases[k])
-        gd = mujoco.MjData(gm)
-        xpos = np.zeros((len(fr.t), gm.nbody, 3))
-        xquat = np.zeros((len(fr.t), gm.nbody, 4))
-        for f in range(len(fr.t)):
-            gd.qpos[qadr] = fr.q_leaders[f, k]
-            mujoco.mj_kinematics(gm, gd)
-            xpos[f], xquat[f] = gd.xpos, gd.xquat
+        xpos, xquat = poses(gm, fr.q_leaders[:, k], qadr)
         ghosts.append(record.GhostTrack(name=name, model=gm, xpos=xpos, xquat=xquat))
+    xpos, xquat = poses(world.model, fr.qpos)
+    k = slice(None, None, runner.loaded.spec.record.every)
     rec_in = record.RecordingInput(
         name=result.name,
         model=world.model,
         frame_t=fr.t,
-        xpos=fr.xpos,
-        xquat=fr.xquat,
+        xpos=xpos,
+        xquat=xquat,
         agents=[
             record.AgentTrack(name=s.name, body_ids=s.body_ids, base=s.base) for s in world.agents
         ],
         ghosts=ghosts,
         edges=graph.follower_edges(),
         pins=graph.pin_edges(),
-        t=result.t,
+        t=result.t[k],
         coord_names=result.coords,
-        error=result.error,
-        effort=result.u,
+        error=result.error[k],
+        effort=result.u[k],
     )
     record.write_recording(path, rec_in)

@@ -1,8 +1,12 @@
 """Write a Rerun ``.rrd`` recording of a finished simulation run.
 
-Everything is logged in bulk *after* the run: body poses, tracking errors and control efforts
-go out as columns (``send_columns``), one call per entity, never one ``log`` call per time
-step. Geometry, network edges and labels are logged once, as static data.
+Everything is written in bulk *after* the run, as three Arrow record batches
+(``send_record_batch``) that Rerun splits into one chunk per entity: the time series, the body
+poses (columns on ``sim_time``), and the static data (geoms, series styles, network, labels).
+Their arrays come from Rerun's component batches, built once for all entities of a kind
+(``rr.components.*Batch``, ``<Archetype>(...).as_component_batches()``) and sliced per entity;
+no ``log`` call per entity or time step. The blueprint goes last (``send_blueprint``, as the
+default), so that the file sink is already encoding the series while the rest is built.
 
 Layout of the recording (timeline ``sim_time``, a duration in seconds):
 
@@ -22,29 +26,39 @@ The default blueprint (sent into the file) puts a 3D view whose eye frames the b
 of every agent over all frames next to two time-series views (tracking error, control effort),
 plus a third ("other series") when ``extra_series`` is not empty.
 
-Geometry: a small hand-written mapping from the arrays, not ``rerun-loader-mjcf``. Measured
-here (4 two-link arms + one ghost, F=500 frames, rerun-sdk 0.41.0, mujoco 4.0.1, geometry and
-poses only, best of two runs): loader 44 ms / 0.49 MB (its ``MJCFRecorder`` wants an
-``MjData``-like object per frame, so the arrays are fed back frame by frame), this module
-27 ms / 0.35 MB. Speed alone would not decide it; the layout does: the loader fixes it to
-``<prefix>/bodies/<body>`` plus ``<prefix>/visual_geometries/<body>/<geom>`` tied together by
-``CoordinateFrame`` (so ``world/bodies/f1/link1`` and ``world/visual_geometries/f1/link1/f1/
-link1_geom``), not the ``world/agents/<agent>/<body>/<geom>`` tree that tests and docs name; it
-logs primitive geoms as temporal data at the current time rather than static, adds a qpos0
-pose row for every body from ``log_model``, logs the world body, and a ghost in a distinct
-colour would need its per-body colour override, which logs each geom again. The mapping below
-covers capsule, cylinder, sphere, ellipsoid, box and mesh geoms of groups 0-2 (planes, height
-fields and SDFs are skipped; so are fully transparent geoms).
+Geometry: a small hand-written mapping from the arrays, not ``rerun-loader-mjcf``. Measured here
+(4 two-link arms + one ghost, F=500 frames, rerun-sdk 0.41.0, mujoco 4.0.1, geometry and poses
+only, best of two runs): loader 44 ms / 0.49 MB (its ``MJCFRecorder`` wants an ``MjData``-like
+object per frame, so the arrays are fed back frame by frame), this module 27 ms / 0.35 MB (with
+one ``log`` per geom then; 18 ms now). Speed alone would not decide it; the layout does: the
+loader fixes it to ``<prefix>/bodies/<body>`` plus ``<prefix>/visual_geometries/<body>/<geom>``
+tied together by ``CoordinateFrame`` (so ``world/bodies/f1/link1`` and
+``world/visual_geometries/f1/link1/f1/link1_geom``), not the
+``world/agents/<agent>/<body>/<geom>`` tree that tests and docs name; it logs primitive geoms as
+temporal data at the current time rather than static, adds a qpos0 pose row for every body from
+``log_model``, logs the world body, and a ghost in a distinct colour would need its per-body
+colour override, which logs each geom again. The mapping below covers capsule, cylinder, sphere,
+ellipsoid, box and mesh geoms of groups 0-2 (planes, height fields and SDFs are skipped; so are
+fully transparent geoms).
+
+Cost, default scenario (4 arms, F=500 frames, 16 series of N=10,000; rerun-sdk 0.41.0, a
+2-vCPU VM shared with other jobs, interleaved runs): warm median 20 ms (one ``log`` or
+``send_columns`` call per entity before: 38 ms), first call in a process about 45 ms (before:
+about 56 ms; ~7 ms of it is ``numpy.ma``, which pyarrow imports on its first numpy array). What
+is left is mostly Rerun's own work: building chunks and row ids, and LZ4-compressing and
+writing the ~4 MB file on the sink thread (the 16 series are ~90% of it).
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import functools
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import mujoco
 import numpy as np
+import pyarrow as pa
 import rerun as rr
 import rerun.blueprint as rrb
 
@@ -57,6 +71,7 @@ __all__ = [
 ]
 
 APP_ID = "mjsync"
+LABELS_MAX = 16  # agents' labels shown in the 3D view up to this many agents (else on hover)
 TIMELINE = "sim_time"
 GHOST_ALPHA = 0.35
 
@@ -131,10 +146,12 @@ def _wxyz_to_xyzw(q: np.ndarray) -> np.ndarray:
     return np.concatenate([q[..., 1:4], q[..., 0:1]], axis=-1)
 
 
-def _rgba_u8(rgba: Sequence[float] | np.ndarray, alpha: float | None = None) -> np.ndarray:
-    c = np.clip(np.asarray(rgba, dtype=np.float64), 0.0, 1.0).copy()
+def _rgba_u8(rgba: np.ndarray, alpha: float | None = None) -> np.ndarray:
+    """(..., 4) RGBA in [0, 1] -> uint8, with an optional alpha override."""
+    c = np.clip(np.asarray(rgba, dtype=np.float64), 0.0, 1.0)
     if alpha is not None:
-        c[3] = alpha
+        c = c.copy()
+        c[..., 3] = alpha
     return np.round(c * 255).astype(np.uint8)
 
 
@@ -147,111 +164,244 @@ def _strip_prefix(name: str, prefix: str) -> str:
     return name[len(prefix) :] if prefix and name.startswith(prefix) else name
 
 
-def _geom_rgba(model: mujoco.MjModel, gid: int) -> np.ndarray:
-    mat = int(model.geom_matid[gid])
-    return np.asarray(model.mat_rgba[mat] if mat >= 0 else model.geom_rgba[gid])
+def _geom_rgba(model: mujoco.MjModel) -> np.ndarray:
+    """(ngeom, 4) colour of every geom: its material's if it has one."""
+    rgba = np.array(model.geom_rgba, dtype=np.float64)
+    mat = np.asarray(model.geom_matid)
+    has = mat >= 0
+    if has.any():
+        rgba[has] = model.mat_rgba[mat[has]]
+    return rgba
 
 
-def _geom_archetype(model: mujoco.MjModel, gid: int, color: np.ndarray) -> rr.AsComponents | None:
-    """Rerun archetype of one geom in its own frame, or None for types that are not drawn."""
-    gtype = int(model.geom_type[gid])
-    size = np.asarray(model.geom_size[gid], dtype=np.float64)
-    solid = rr.components.FillMode.Solid
-    g = mujoco.mjtGeom
-    if gtype == g.mjGEOM_CAPSULE:
-        # MuJoCo's capsule is centred on its frame; Rerun's runs from 0 to +length along +Z.
-        return rr.Capsules3D(
-            lengths=[2.0 * size[1]],
-            radii=[size[0]],
-            translations=[[0.0, 0.0, -size[1]]],
-            colors=[color],
-            fill_mode=solid,
-        )
-    if gtype == g.mjGEOM_CYLINDER:
-        return rr.Cylinders3D(
-            lengths=[2.0 * size[1]],
-            radii=[size[0]],
-            centers=[[0.0, 0.0, 0.0]],
-            colors=[color],
-            fill_mode=solid,
-        )
-    if gtype == g.mjGEOM_SPHERE:
-        return rr.Ellipsoids3D(half_sizes=[[size[0]] * 3], colors=[color], fill_mode=solid)
-    if gtype == g.mjGEOM_ELLIPSOID:
-        return rr.Ellipsoids3D(half_sizes=[size], colors=[color], fill_mode=solid)
-    if gtype == g.mjGEOM_BOX:
-        return rr.Boxes3D(half_sizes=[size], colors=[color], fill_mode=solid)
-    if gtype == g.mjGEOM_MESH:
-        mid = int(model.geom_dataid[gid])
-        if mid < 0:
-            return None
-        v0, nv = int(model.mesh_vertadr[mid]), int(model.mesh_vertnum[mid])
-        f0, nf = int(model.mesh_faceadr[mid]), int(model.mesh_facenum[mid])
-        return rr.Mesh3D(
-            vertex_positions=model.mesh_vert[v0 : v0 + nv],
-            triangle_indices=model.mesh_face[f0 : f0 + nf],
-            albedo_factor=color,
-        )
-    return None  # plane, height field, SDF, ...
+class _Batch:
+    """Component columns of many entities on one index (or none: static), sent as one Arrow
+    record batch that Rerun splits into one chunk per entity (``send_record_batch``)."""
+
+    def __init__(self, times: pa.Array | None = None) -> None:
+        self.times = times
+        self.cols: dict[tuple[str, str], tuple[rr.ComponentDescriptor, pa.Array]] = {}
+        self.more: _Batch | None = None  # temporal columns of an entity path seen twice
+
+    def add(self, entity: str, descr: rr.ComponentDescriptor, arr: pa.Array) -> None:
+        """``arr``: one component per row, or a list array (a batch of components per row)."""
+        key = (entity, descr.component)
+        if key in self.cols and self.times is not None:
+            self.more = self.more or _Batch(self.times)
+            self.more.add(entity, descr, arr)
+        else:
+            self.cols[key] = (descr, arr)  # static: the later value wins, as with rr.log
+
+    def split(
+        self, entities: Sequence[str], batches: Iterable[rr.DescribedComponentBatch], rows: int = 1
+    ) -> None:
+        """Batches of ``len(entities) * rows`` components (or of one, shared by all): components
+        ``k*rows .. (k+1)*rows`` become the rows of entity k, one component per row."""
+        n = len(entities)
+        for batch in batches:
+            arr, descr = batch.as_arrow_array(), batch.component_descriptor()
+            if len(arr) == 1 and rows == 1:
+                pieces = [arr] * n
+            elif len(arr) == n * rows:
+                pieces = [arr.slice(k * rows, rows) for k in range(n)]
+            else:
+                raise ValueError(f"{descr.component}: {len(arr)} values for {n} x {rows} rows")
+            if _is_list(arr.type):  # a list-typed column would be read as one batch per row
+                pieces = [_unit_rows(pa.concat_arrays([p])) for p in pieces]
+            for entity, piece in zip(entities, pieces, strict=True):
+                self.add(entity, descr, piece)
+
+    def add_row(self, entity: str, archetype: rr.AsComponents) -> None:
+        """One archetype as the single row of ``entity``, as ``rr.log`` would log it."""
+        for batch in archetype.as_component_batches():
+            arr = batch.as_arrow_array()
+            if arr is not None:
+                self.add(entity, batch.component_descriptor(), _one_row(arr))
+
+    def send(self, rec: rr.RecordingStream) -> None:
+        if not self.cols:
+            return
+        fields, arrays = [], []
+        if self.times is not None:
+            fields.append(pa.field(TIMELINE, self.times.type, metadata=_INDEX_META))
+            arrays.append(self.times)
+        for (entity, component), (descr, arr) in self.cols.items():
+            meta = {b"rerun:entity_path": entity.encode(), **_descriptor_meta(descr)}
+            fields.append(pa.field(f"/{entity}:{component}", arr.type, metadata=meta))
+            arrays.append(arr)
+        batch = pa.RecordBatch.from_arrays(arrays, schema=pa.schema(fields))
+        rec.send_record_batch(batch, index=None if self.times is None else TIMELINE)
+        if self.more is not None:
+            self.more.send(rec)
 
 
-def _drawn(model: mujoco.MjModel, gid: int) -> bool:
-    """Geoms MuJoCo's viewer shows by default: groups 0-2, not fully transparent."""
-    return int(model.geom_group[gid]) < 3 and float(_geom_rgba(model, gid)[3]) > 0.0
+_INDEX_META = {b"rerun:kind": b"index", b"rerun:index_name": TIMELINE.encode()}
 
 
-def _log_bodies(
-    rec: rr.RecordingStream,
-    root: str,
-    model: mujoco.MjModel,
-    body_ids: Sequence[int],
-    prefix: str,
-    frame_t: np.ndarray,
-    xpos: np.ndarray,
-    xquat: np.ndarray,
-    rgb: tuple[int, int, int] | None = None,
-    alpha: float | None = None,
-) -> None:
-    """Static geoms under ``root/<body>/<geom>`` and one Transform3D column per body.
+@functools.cache
+def _descriptor_meta(descr: rr.ComponentDescriptor) -> dict[bytes, bytes]:
+    """Arrow field metadata naming a component column's descriptor."""
+    meta = {b"rerun:kind": b"data", b"rerun:component": descr.component.encode()}
+    if descr.archetype:
+        meta[b"rerun:archetype"] = descr.archetype.encode()
+    if descr.component_type:
+        meta[b"rerun:component_type"] = descr.component_type.encode()
+    return meta
 
-    ``rgb``/``alpha`` override the geoms' own colour/opacity (ghosts).
-    """
-    geoms_of: dict[int, list[int]] = {}
-    for gid in range(model.ngeom):
-        geoms_of.setdefault(int(model.geom_bodyid[gid]), []).append(gid)
-    times = rr.TimeColumn(TIMELINE, duration=frame_t)
-    quat = _wxyz_to_xyzw(np.asarray(xquat, dtype=np.float64))
-    pos = np.asarray(xpos, dtype=np.float64)
-    for bid in body_ids:
-        if bid == 0:
-            continue  # the world body
-        body = _entity_part(_strip_prefix(model.body(bid).name or f"body{bid}", prefix))
-        path = f"{root}/{body}"
-        for k, gid in enumerate(geoms_of.get(bid, [])):
-            if not _drawn(model, gid):
-                continue
-            rgba = _geom_rgba(model, gid)
-            if rgb is not None:
-                rgba = np.array([*(c / 255 for c in rgb), rgba[3]])
-            arch = _geom_archetype(model, gid, _rgba_u8(rgba, alpha))
-            if arch is None:
-                continue
-            gname = _strip_prefix(model.geom(gid).name, prefix)
-            gpath = f"{path}/{_entity_part(gname) if gname else f'geom{k}'}"
-            rec.log(
-                gpath,
-                rr.Transform3D(
-                    translation=model.geom_pos[gid],
-                    quaternion=_wxyz_to_xyzw(np.asarray(model.geom_quat[gid])),
+
+def _is_list(t: pa.DataType) -> bool:
+    return pa.types.is_list(t) or pa.types.is_large_list(t) or pa.types.is_list_view(t)
+
+
+def _unit_rows(arr: pa.Array) -> pa.Array:
+    """A list array with one element of ``arr`` per row."""
+    offsets = pa.array(np.arange(len(arr) + 1, dtype=np.int32))
+    return pa.ListArray.from_arrays(offsets, arr)
+
+
+def _one_row(arr: pa.Array) -> pa.Array:
+    """A list array of one row holding all of ``arr``."""
+    return pa.ListArray.from_arrays(pa.array([0, len(arr)], type=pa.int32()), arr)
+
+
+class _Geoms:
+    """Drawn geoms of several models, gathered so that each shape type makes one archetype;
+    emitted as static rows ``<body>/<geom>``."""
+
+    def __init__(self) -> None:
+        self.paths: list[str] = []
+        self.kind: list[int] = []
+        self.pos: list[np.ndarray] = []
+        self.quat: list[np.ndarray] = []
+        self.size: list[np.ndarray] = []
+        self.rgba: list[np.ndarray] = []
+        self.mesh: dict[int, tuple[np.ndarray, np.ndarray]] = {}  # index -> (vertices, faces)
+
+    def add(
+        self,
+        root: str,
+        model: mujoco.MjModel,
+        body_ids: Iterable[int],
+        prefix: str,
+        rgb: tuple[int, int, int] | None = None,
+        alpha: float | None = None,
+    ) -> list[str]:
+        """Gather the geoms of ``body_ids``; return the body entity paths ``root/<body>``.
+
+        ``rgb``/``alpha`` override the geoms' own colour/opacity (ghosts)."""
+        gtype = np.asarray(model.geom_type)
+        rgba = _geom_rgba(model)
+        drawn = (np.asarray(model.geom_group) < 3) & (rgba[:, 3] > 0.0)
+        if rgb is not None:
+            rgba[:, :3] = np.asarray(rgb, dtype=np.float64) / 255.0
+        colors = _rgba_u8(rgba, alpha)
+        geoms_of: dict[int, list[int]] = {}
+        for gid, bid in enumerate(np.asarray(model.geom_bodyid).tolist()):
+            geoms_of.setdefault(bid, []).append(gid)
+        mesh = int(mujoco.mjtGeom.mjGEOM_MESH)
+        bodies = []
+        for bid in body_ids:
+            body = _entity_part(_strip_prefix(model.body(bid).name or f"body{bid}", prefix))
+            path = f"{root}/{body}"
+            bodies.append(path)
+            for k, gid in enumerate(geoms_of.get(bid, [])):
+                t = int(gtype[gid])
+                if not drawn[gid] or t not in _DRAWN_TYPES:
+                    continue
+                if t == mesh:
+                    mid = int(model.geom_dataid[gid])
+                    if mid < 0:
+                        continue
+                    v0, nv = int(model.mesh_vertadr[mid]), int(model.mesh_vertnum[mid])
+                    f0, nf = int(model.mesh_faceadr[mid]), int(model.mesh_facenum[mid])
+                    self.mesh[len(self.paths)] = (
+                        model.mesh_vert[v0 : v0 + nv],
+                        model.mesh_face[f0 : f0 + nf],
+                    )
+                gname = _strip_prefix(model.geom(gid).name, prefix)
+                self.paths.append(f"{path}/{_entity_part(gname) if gname else f'geom{k}'}")
+                self.kind.append(t)
+                self.pos.append(model.geom_pos[gid])
+                self.quat.append(model.geom_quat[gid])
+                self.size.append(model.geom_size[gid])
+                self.rgba.append(colors[gid])
+        return bodies
+
+    def emit(self, static: _Batch) -> None:
+        if not self.paths:
+            return
+        t3 = rr.Transform3D
+        static.split(
+            self.paths,
+            [
+                rr.components.Translation3DBatch(np.array(self.pos)).described(
+                    t3.descriptor_translation()
                 ),
-                arch,
-                static=True,
-            )
-        rec.send_columns(
-            path,
-            indexes=[times],
-            columns=rr.Transform3D.columns(translation=pos[:, bid], quaternion=quat[:, bid]),
+                rr.components.RotationQuatBatch(
+                    _wxyz_to_xyzw(np.array(self.quat, dtype=np.float64))
+                ).described(t3.descriptor_quaternion()),
+            ],
         )
+        g = mujoco.mjtGeom
+        kind = np.array(self.kind)
+        size = np.array(self.size, dtype=np.float64)
+        rgba = np.array(self.rgba)
+        solid = rr.components.FillMode.Solid
+        for t in _DRAWN_TYPES:
+            idx = np.flatnonzero(kind == t)
+            if not len(idx):
+                continue
+            paths = [self.paths[i] for i in idx]
+            s, col = size[idx], rgba[idx]
+            if t == g.mjGEOM_CAPSULE:
+                # MuJoCo's capsule is centred on its frame; Rerun's runs from 0 to +length
+                # along +Z.
+                z = np.zeros(len(idx))
+                shape: rr.AsComponents = rr.Capsules3D(
+                    lengths=2.0 * s[:, 1],
+                    radii=s[:, 0],
+                    translations=np.stack([z, z, -s[:, 1]], axis=1),
+                    colors=col,
+                    fill_mode=solid,
+                )
+            elif t == g.mjGEOM_CYLINDER:
+                shape = rr.Cylinders3D(
+                    lengths=2.0 * s[:, 1],
+                    radii=s[:, 0],
+                    centers=np.zeros((len(idx), 3)),
+                    colors=col,
+                    fill_mode=solid,
+                )
+            elif t == g.mjGEOM_SPHERE:
+                half = np.repeat(s[:, :1], 3, axis=1)
+                shape = rr.Ellipsoids3D(half_sizes=half, colors=col, fill_mode=solid)
+            elif t == g.mjGEOM_ELLIPSOID:
+                shape = rr.Ellipsoids3D(half_sizes=s, colors=col, fill_mode=solid)
+            elif t == g.mjGEOM_BOX:
+                shape = rr.Boxes3D(half_sizes=s, colors=col, fill_mode=solid)
+            else:  # meshes: vertex and face counts differ from geom to geom
+                for i, path in zip(idx, paths, strict=True):
+                    verts, faces = self.mesh[i]
+                    mesh = rr.Mesh3D(
+                        vertex_positions=verts, triangle_indices=faces, albedo_factor=rgba[i]
+                    )
+                    static.add_row(path, mesh)
+                continue
+            static.split(paths, shape.as_component_batches())
+
+
+# geom types that are drawn, in a fixed order (planes, height fields, SDFs, ... are not)
+_DRAWN_TYPES = tuple(
+    int(t)
+    for t in (
+        mujoco.mjtGeom.mjGEOM_CAPSULE,
+        mujoco.mjtGeom.mjGEOM_CYLINDER,
+        mujoco.mjtGeom.mjGEOM_SPHERE,
+        mujoco.mjtGeom.mjGEOM_ELLIPSOID,
+        mujoco.mjtGeom.mjGEOM_BOX,
+        mujoco.mjtGeom.mjGEOM_MESH,
+    )
+)
 
 
 def _series_colors(base: tuple[int, int, int], m: int) -> list[list[int]]:
@@ -261,18 +411,6 @@ def _series_colors(base: tuple[int, int, int], m: int) -> list[list[int]]:
         f = 0.45 * j / max(m - 1, 1)
         out.append([round(c + (255 - c) * f) for c in base])
     return out
-
-
-def _send_scalars(
-    rec: rr.RecordingStream,
-    path: str,
-    t: rr.TimeColumn,
-    values: np.ndarray,
-    names: list[str],
-    colors: list[list[int]] | None = None,
-) -> None:
-    rec.log(path, rr.SeriesLines(names=names, colors=colors), static=True)
-    rec.send_columns(path, indexes=[t], columns=rr.Scalars.columns(scalars=values))
 
 
 def _leader_markers(rec_in: RecordingInput) -> dict[str, np.ndarray]:
@@ -294,65 +432,53 @@ def _leader_markers(rec_in: RecordingInput) -> dict[str, np.ndarray]:
     return out
 
 
-def _log_network(rec: rr.RecordingStream, rec_in: RecordingInput) -> None:
+def _network(static: _Batch, rec_in: RecordingInput) -> None:
+    """Edges, pins and labelled points of agents and leaders (static)."""
     bases = {a.name: np.asarray(a.base, dtype=np.float64) for a in rec_in.agents}
     strips = [[bases[a], bases[b]] for a, b in rec_in.edges if a in bases and b in bases]
-    rec.log(
-        "world/network/edges",
-        rr.LineStrips3D(strips, radii=0.008, colors=[_EDGE_RGBA]),
-        static=True,
-    )
+    static.add_row("world/network/edges", rr.LineStrips3D(strips, radii=0.008, colors=[_EDGE_RGBA]))
     markers = _leader_markers(rec_in)
     pins = [[markers[ld], bases[f]] for ld, f in rec_in.pins if ld in markers and f in bases]
-    rec.log(
-        "world/network/pins",
-        rr.LineStrips3D(pins, radii=0.006, colors=[_PIN_RGBA]),
-        static=True,
-    )
-    for i, a in enumerate(rec_in.agents):
-        rec.log(
-            f"world/agents/{_entity_part(a.name)}/label",
-            rr.Points3D(
-                [bases[a.name]],
-                radii=0.025,
-                colors=[_PALETTE[i % len(_PALETTE)]],
-                labels=[a.name],
-                show_labels=True,
-            ),
-            static=True,
+    static.add_row("world/network/pins", rr.LineStrips3D(pins, radii=0.006, colors=[_PIN_RGBA]))
+    agents = [a.name for a in rec_in.agents]
+    for kind, names, pos, radius, palette in (
+        ("agents", agents, [bases[a] for a in agents], 0.025, _PALETTE),
+        ("leaders", list(markers), list(markers.values()), 0.04, _GHOST_RGB),
+    ):
+        if not names:
+            continue
+        points = rr.Points3D(
+            np.reshape(pos, (len(names), 3)),
+            radii=radius,
+            colors=[palette[i % len(palette)] for i in range(len(names))],
+            labels=names,
+            show_labels=kind == "leaders" or len(names) <= LABELS_MAX,  # else: on hover
         )
-    for j, (leader, pos) in enumerate(markers.items()):
-        rec.log(
-            f"world/leaders/{_entity_part(leader)}/label",
-            rr.Points3D(
-                [pos],
-                radii=0.04,
-                colors=[_GHOST_RGB[j % len(_GHOST_RGB)]],
-                labels=[leader],
-                show_labels=True,
-            ),
-            static=True,
-        )
+        paths = [f"world/{kind}/{_entity_part(name)}/label" for name in names]
+        static.split(paths, points.as_component_batches())
 
 
 def _scene_bounds(rec_in: RecordingInput) -> tuple[np.ndarray, np.ndarray]:
-    """Axis-aligned box around every agent and ghost body over all frames (and the bases)."""
+    """Axis-aligned box around every agent and ghost body over all frames (and the bases);
+    points with a non-finite coordinate are left out."""
     pts: list[np.ndarray] = []
     ids = [b for a in rec_in.agents for b in a.body_ids if b != 0]
     if ids and len(rec_in.xpos):
-        pts.append(np.asarray(rec_in.xpos)[:, ids].reshape(-1, 3))
-    for g in rec_in.ghosts:
-        if g.model.nbody > 1 and len(g.xpos):
-            pts.append(np.asarray(g.xpos)[:, 1:].reshape(-1, 3))
-    pts.extend(np.asarray(a.base, dtype=np.float64).reshape(1, 3) for a in rec_in.agents)
-    pts.extend(p.reshape(1, 3) for p in _leader_markers(rec_in).values())
-    if not pts:
+        pts.append(np.asarray(rec_in.xpos)[:, ids])
+    pts.extend(np.asarray(g.xpos)[:, 1:] for g in rec_in.ghosts if g.model.nbody > 1)
+    pts.extend(np.asarray(a.base, dtype=np.float64) for a in rec_in.agents)
+    pts.extend(_leader_markers(rec_in).values())
+    lo, hi = np.full(3, np.inf), np.full(3, -np.inf)
+    for p in pts:
+        p = np.reshape(p, (-1, 3))
+        if not np.isfinite(p).all():
+            p = p[np.isfinite(p).all(axis=1)]
+        if len(p):
+            pt = np.ascontiguousarray(p.T)  # reductions along a contiguous axis are faster
+            lo, hi = np.minimum(lo, pt.min(axis=1)), np.maximum(hi, pt.max(axis=1))
+    if not np.isfinite(lo).all():
         return np.zeros(3), np.zeros(3)
-    allp = np.concatenate(pts)
-    allp = allp[np.all(np.isfinite(allp), axis=1)]
-    if not len(allp):
-        return np.zeros(3), np.zeros(3)
-    return allp.min(axis=0), allp.max(axis=0)
+    return lo, hi
 
 
 def _eye(rec_in: RecordingInput) -> rrb.EyeControls3D:
@@ -414,74 +540,110 @@ def blueprint(rec_in: RecordingInput) -> rrb.Blueprint:
 def write_recording(path: Path, rec_in: RecordingInput) -> None:
     """Write ``rec_in`` to the ``.rrd`` file ``path`` with its default blueprint."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
+    n_steps, n_frames = len(rec_in.t), len(rec_in.frame_t)
     n_agents, m = len(rec_in.agents), len(rec_in.coord_names)
     for label, arr in (("error", rec_in.error), ("effort", rec_in.effort)):
-        if np.shape(arr) != (len(rec_in.t), n_agents, m):
+        if np.shape(arr) != (n_steps, n_agents, m):
             raise ValueError(
-                f"{label} has shape {np.shape(arr)}, expected {(len(rec_in.t), n_agents, m)}"
+                f"{label} has shape {np.shape(arr)}, expected {(n_steps, n_agents, m)}"
             )
     nbody = rec_in.model.nbody
-    if np.shape(rec_in.xpos) != (len(rec_in.frame_t), nbody, 3) or np.shape(rec_in.xquat) != (
-        len(rec_in.frame_t),
+    if np.shape(rec_in.xpos) != (n_frames, nbody, 3) or np.shape(rec_in.xquat) != (
+        n_frames,
         nbody,
         4,
     ):
         raise ValueError("xpos/xquat must be (F, model.nbody, 3/4) with F = len(frame_t)")
-
-    rec = rr.RecordingStream(APP_ID, recording_id=rec_in.name)
-    rec.save(path, default_blueprint=blueprint(rec_in))
-    rec.send_recording_name(rec_in.name)
-    rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
-
-    frame_t = np.asarray(rec_in.frame_t, dtype=np.float64)
-    for a in rec_in.agents:
-        _log_bodies(
-            rec,
-            f"world/agents/{_entity_part(a.name)}",
-            rec_in.model,
-            a.body_ids,
-            f"{a.name}/",
-            frame_t,
-            rec_in.xpos,
-            rec_in.xquat,
-        )
-    for j, g in enumerate(rec_in.ghosts):
-        if np.shape(g.xpos)[:2] != (len(frame_t), g.model.nbody):
+    for g in rec_in.ghosts:
+        if np.shape(g.xpos)[:2] != (n_frames, g.model.nbody):
             raise ValueError(f"ghost {g.name}: xpos must be (F, model.nbody, 3)")
-        _log_bodies(
-            rec,
-            f"world/leaders/{_entity_part(g.name)}/ghost",
-            g.model,
-            range(1, g.model.nbody),
-            "",
-            frame_t,
-            g.xpos,
-            g.xquat,
-            rgb=_GHOST_RGB[j % len(_GHOST_RGB)],
-            alpha=GHOST_ALPHA,
-        )
-    _log_network(rec, rec_in)
-
-    t = rr.TimeColumn(TIMELINE, duration=np.asarray(rec_in.t, dtype=np.float64))
-    error = np.asarray(rec_in.error, dtype=np.float64)
-    effort = np.asarray(rec_in.effort, dtype=np.float64)
-    for i, a in enumerate(rec_in.agents):
-        shades = _series_colors(_PALETTE[i % len(_PALETTE)], m)
-        for j, coord in enumerate(rec_in.coord_names):
-            c = _entity_part(coord)
-            name = f"{a.name} {coord}"
-            agent = _entity_part(a.name)
-            _send_scalars(rec, f"plots/error/{agent}/{c}", t, error[:, i, j], [name], [shades[j]])
-            _send_scalars(rec, f"plots/effort/{agent}/{c}", t, effort[:, i, j], [name], [shades[j]])
     for sub, arr in rec_in.extra_series.items():
-        values = np.asarray(arr, dtype=np.float64)
-        if values.ndim == 1:
-            values = values[:, None]
-        sub = sub.strip("/")
-        k = values.shape[1]
-        names = [sub] if k == 1 else [f"{sub}[{c}]" for c in range(k)]
-        _send_scalars(rec, f"plots/{sub}", t, values, names)
+        if np.ndim(arr) not in (1, 2) or len(arr) != n_steps:
+            raise ValueError(f"extra series {sub!r} must be (N,) or (N, k) with N = len(t)")
+    path.parent.mkdir(parents=True, exist_ok=True)
 
+    if path.is_file() and not path.is_symlink():
+        # replace, not truncate: on ext4, truncating a just-written file flushes it first
+        path.unlink()
+    rec = rr.RecordingStream(APP_ID, recording_id=rec_in.name)
+    rec.save(path)  # the blueprint goes last, so that the file sink starts on the data
+    rec.send_recording_name(rec_in.name)
+
+    # Time series first: they are most of the bytes, and the file sink encodes them on its
+    # own thread while the rest is assembled here.
+    series = _Batch(
+        rr.TimeColumn(TIMELINE, duration=np.asarray(rec_in.t, np.float64)).as_arrow_array()
+    )
+    static = _Batch()
+    values = np.concatenate(  # (2 * n_agents * m, N): error then effort, agent-major
+        [
+            np.asarray(a, np.float64).reshape(n_steps, n_agents * m).T
+            for a in (rec_in.error, rec_in.effort)
+        ]
+    )
+    names, colors, plots = [], [], []
+    for kind in ("error", "effort"):
+        for i, a in enumerate(rec_in.agents):
+            shades = _series_colors(_PALETTE[i % len(_PALETTE)], m)
+            for j, coord in enumerate(rec_in.coord_names):
+                plots.append(f"plots/{kind}/{_entity_part(a.name)}/{_entity_part(coord)}")
+                names.append(f"{a.name} {coord}")
+                colors.append(shades[j])
+    scalars = rr.Scalars.descriptor_scalars()
+    if plots:
+        for plot, v in zip(plots, values, strict=True):
+            series.add(plot, scalars, rr.components.ScalarBatch(v).as_arrow_array())
+        static.split(plots, rr.SeriesLines(names=names, colors=colors).as_component_batches())
+    for sub, arr in rec_in.extra_series.items():
+        v = np.asarray(arr, dtype=np.float64)
+        v = v if v.ndim == 2 else v[:, None]
+        sub, k = sub.strip("/"), v.shape[1]
+        names = [sub] if k == 1 else [f"{sub}[{c}]" for c in range(k)]
+        static.add_row(f"plots/{sub}", rr.SeriesLines(names=names))
+        offsets = pa.array(np.arange(n_steps + 1, dtype=np.int32) * k)
+        column = pa.ListArray.from_arrays(offsets, rr.components.ScalarBatch(v).as_arrow_array())
+        series.add(f"plots/{sub}", scalars, column)
+    series.send(rec)
+
+    # Body poses: one Transform3D column per body, geoms static under it.
+    static.add_row("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP)
+    geoms = _Geoms()
+    bodies: list[str] = []
+    pos, quat = [], []
+    for a in rec_in.agents:
+        ids = [b for b in a.body_ids if b != 0]  # not the world body
+        root = f"world/agents/{_entity_part(a.name)}"
+        bodies += geoms.add(root, rec_in.model, ids, f"{a.name}/")
+        pos.append(np.asarray(rec_in.xpos)[:, ids])
+        quat.append(np.asarray(rec_in.xquat)[:, ids])
+    for j, g in enumerate(rec_in.ghosts):
+        root = f"world/leaders/{_entity_part(g.name)}/ghost"
+        rgb = _GHOST_RGB[j % len(_GHOST_RGB)]
+        bodies += geoms.add(root, g.model, range(1, g.model.nbody), "", rgb, GHOST_ALPHA)
+        pos.append(np.asarray(g.xpos)[:, 1:])
+        quat.append(np.asarray(g.xquat)[:, 1:])
+    if bodies:
+        frame_t = np.asarray(rec_in.frame_t, np.float64)
+        poses = _Batch(rr.TimeColumn(TIMELINE, duration=frame_t).as_arrow_array())
+        # body-major: rows k*F .. (k+1)*F are body k
+        p = np.concatenate(pos, axis=1).transpose(1, 0, 2).reshape(-1, 3)
+        q = np.concatenate(quat, axis=1).transpose(1, 0, 2).reshape(-1, 4)
+        t3 = rr.Transform3D
+        poses.split(
+            bodies,
+            [
+                rr.components.Translation3DBatch(p).described(t3.descriptor_translation()),
+                rr.components.RotationQuatBatch(_wxyz_to_xyzw(q.astype(np.float64))).described(
+                    t3.descriptor_quaternion()
+                ),
+            ],
+            rows=n_frames,
+        )
+        poses.send(rec)
+    geoms.emit(static)
+    _network(static, rec_in)
+    static.send(rec)
+
+    rec.send_blueprint(blueprint(rec_in), make_active=False, make_default=True)
     rec.flush()
     rec.disconnect()  # closes the file sink (writes the footer)

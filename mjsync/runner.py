@@ -1,70 +1,59 @@
-"""The simulation loop of docs/DESIGN: sense -> broadcast -> channels -> inbox -> controller ->
-actuate + disturbance -> mj_step -> record.
+"""The batched run: B lanes of one scenario (a single run is B = 1), every follower of every
+lane served by one law, stepped by the compiled loop (`mjsync.loop.kernel`).
 
-Physics advances by `dt`; the control law runs every `control_every` physics steps and its output
-is held (zero-order hold) in between. The disturbance d_i(t) is evaluated at every physics step
-and applied as the generalized force -d_i (the seed's M q'' + C q' + F + G + d = u, (2-2)).
+Lanes differ only in their followers' gains (a gain sweep); each lane has its own MjData, and
+its numbers are bit for bit those of a run of that lane alone (tests/test_runner_lanes.py).
+The driver here evaluates what depends on time only (leaders, disturbances) vectorised over
+chunks of the control-step grid, hands each chunk to the kernel, and turns the stop codes of the
+hooks (`mjsync.loop.hooks`) into `Result.divergence` / `Result.aborted`; a stopped lane's
+MjData is no longer stepped and its arrays leave the batch, the others go on.
 
-Divergence: after every control step the agents' coordinates and velocities must be finite and
-within `divergence.max_abs_state`, the control finite, and MuJoCo must not have flagged a bad
-acceleration (it would silently reset the state). The loop then stops and `Result.divergence`
-tells the time, the agent and why; everything recorded up to then is kept.
-
-Lanes (gain sweeps): `Runner(loaded, lanes=[gains_1, ..., gains_B])` runs B copies of the
-scenario that differ only in their followers' gains, side by side in lock step: one MjModel, one
-MjData per lane, one controller per follower serving every lane (`controllers.base`, controller
-classes with `lanes = True`), the channels carrying (B, m) messages. The leaders and the
-disturbance are the same in every lane. A lane that diverges or is aborted stops (its MjData is
-no longer stepped) while the others go on; `run_lanes` returns one `Result` per lane, each bit
-for bit the `Result` of a single run with that lane's gains (tests/test_runner_lanes.py).
+Physics advances by `dt`; the law runs every `control_every` physics steps and its u is held
+(zero-order hold) in between.
 """
 
 from __future__ import annotations
 
 import copy
 import time
-from collections.abc import Callable, Mapping, Sequence
+import warnings
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from types import MappingProxyType
+from typing import Any
 
-import mujoco
 import numpy as np
+from numba import NumbaExperimentalFeatureWarning
 
-from mjsync.comms import CHANNEL_MODELS, Fields, Network, freeze, freeze_rows
-from mjsync.controllers import CONTROLLERS, Controller, Gains, Inbox
-from mjsync.controllers.base import LaneGains, make_inbox
-from mjsync.expr import scalar_list_fn
-from mjsync.leaders import ExprTrajectory, LeaderTrajectory
+from mjsync.channels import CHANNELS, ChannelSpec
+from mjsync.controllers import CONTROLLERS, Gains
+from mjsync.loop import kernel as K
+from mjsync.loop.ffi import LaneMemory, mj_step_address
+from mjsync.loop.hooks import (
+    STAGES,
+    Disturbance,
+    Divergence,
+    FiniteControl,
+    Hook,
+    StateBound,
+    StopContext,
+)
 from mjsync.rng import stream
 from mjsync.scenario import Loaded
 from mjsync.world import World
 
-_BADQACC = int(mujoco.mjtWarning.mjWARN_BADQACC)
-_LEADER_FIELDS = ("q", "qd", "qdd")
+__all__ = ["Divergence", "Frames", "LaneGains", "Result", "Runner"]
 
-Abort = Callable[[float, np.ndarray], str | None]  # (t, U (agents, m)) -> why stop, or None
-# lanes: (t, U (lanes, agents, m)) -> {lane: why it stops}; lanes not named go on
-LaneAbort = Callable[[float, np.ndarray], Mapping[int, str]]
-LaneGainsSpec = Mapping[str, Gains]  # one lane: follower -> its gains
-
-
-@dataclass(frozen=True)
-class Divergence:
-    t: float
-    agent: str
-    reason: str
-
-    def __str__(self) -> str:
-        return f"diverged at t = {self.t:.4f} s: agent {self.agent}: {self.reason}"
+LaneGains = Mapping[str, Gains]  # one lane: follower -> its gains
+CHUNK_BYTES = 8_000_000  # time tables per kernel call (leaders, disturbance)
+MAX_CHUNK = 16384  # control steps per kernel call (Ctrl-C is seen between calls)
 
 
 @dataclass
 class Frames:
-    """Body poses at the recording's display rate."""
+    """Lane 0 at the recording's display rate: its qpos (poses follow by mj_kinematics)."""
 
     t: np.ndarray  # (F,)
-    xpos: np.ndarray  # (F, nbody, 3)
-    xquat: np.ndarray  # (F, nbody, 4) wxyz
+    qpos: np.ndarray  # (F, nq)
     q_leaders: np.ndarray  # (F, n_leaders, m)
 
 
@@ -74,12 +63,12 @@ class Result:
     agents: list[str]
     leaders: list[str]
     coords: list[str]
-    t: np.ndarray  # (N,) control-step times
-    q: np.ndarray  # (N, n_agents, m)
+    t: np.ndarray  # (T,) control-step times
+    q: np.ndarray  # (T, n_agents, m)
     qd: np.ndarray
     u: np.ndarray
     d: np.ndarray  # disturbance at the control-step times
-    q_leaders: np.ndarray  # (N, n_leaders, m)
+    q_leaders: np.ndarray  # (T, n_leaders, m)
     qd_leaders: np.ndarray
     frames: Frames | None
     divergence: Divergence | None
@@ -89,407 +78,304 @@ class Result:
 
     @property
     def error(self) -> np.ndarray:
-        """q_L - q_i for every agent (N, n_agents, m); the first leader when there are several."""
+        """q_L - q_i for every agent (T, n_agents, m); the first leader when there are several."""
         return self.q_leaders[:, :1, :] - self.q
 
-    def arrays(self) -> dict[str, np.ndarray]:
+    def arrays(self, every: int = 1) -> dict[str, np.ndarray]:
+        """The time series (every `every`-th control step) and the names, for trajectory.npz."""
+        k = slice(None, None, every)
         return {
-            "t": self.t,
-            "q": self.q,
-            "qd": self.qd,
-            "u": self.u,
-            "d": self.d,
-            "e": self.error,
-            "q_leaders": self.q_leaders,
-            "qd_leaders": self.qd_leaders,
+            "t": self.t[k],
+            "q": self.q[k],
+            "qd": self.qd[k],
+            "u": self.u[k],
+            "d": self.d[k],
+            "e": self.error[k],
+            "q_leaders": self.q_leaders[k],
+            "qd_leaders": self.qd_leaders[k],
             "agents": np.array(self.agents),
             "leaders": np.array(self.leaders),
             "coords": np.array(self.coords),
         }
 
 
-def make_controllers(
-    loaded: Loaded, lanes: Sequence[LaneGainsSpec] | None = None
-) -> dict[str, Controller]:
-    """One controller per follower: with the scenario's gains, or serving `lanes` (each lane:
-    follower -> gains) when given (the controller class must declare `lanes = True`)."""
-    cls = CONTROLLERS[loaded.spec.controller.type]
-    seed = loaded.spec.seed
-    if lanes is not None and not cls.lanes:
-        raise ValueError(f"controller {cls.name!r} does not serve lanes (lanes = False)")
-    out: dict[str, Controller] = {}
-    for i in loaded.followers:
-        gains: Gains | LaneGains = (
-            loaded.gains[i] if lanes is None else LaneGains([lane[i] for lane in lanes])
-        )
-        out[i] = cls(i, gains, loaded.plant.m, stream(seed, "controller", i))
+def _i64(a: Any) -> np.ndarray:
+    """A fresh, writeable, C-contiguous int64 copy (the kernel's signatures take no read-only
+    arrays)."""
+    return np.array(a, dtype=np.int64, order="C")
+
+
+def _f64(shape: tuple[int, ...]) -> np.ndarray:
+    return np.zeros(shape, dtype=np.float64)
+
+
+def frame_schedule(n_ctrl: int, dt_control: float, rate_hz: float) -> np.ndarray:
+    """(n_ctrl,) frame number at each control step, -1 where none: a frame whenever
+    t >= next frame time (1e-9 s tolerance), the next one 1 / rate_hz later."""
+    out = np.full(n_ctrl, -1, dtype=np.int64)
+    frame_dt, nxt, f = 1.0 / rate_hz, 0.0, 0
+    for k in range(n_ctrl):
+        if k * dt_control >= nxt - 1e-9:
+            out[k] = f
+            f += 1
+            nxt += frame_dt
     return out
 
 
-def make_network(loaded: Loaded) -> Network:
-    model = CHANNEL_MODELS[loaded.spec.comms.default.model]
-    return Network(loaded.graph, lambda sender, receiver: model())
+class _Channels:
+    """The channel groups of one edge set (follower edges or pins): edges grouped by model."""
 
+    def __init__(self, specs: Sequence[ChannelSpec], pairs: Sequence[tuple[str, str]], seed: int):
+        self.groups: list[tuple[Any, np.ndarray, list[ChannelSpec], list[np.random.Generator]]]
+        self.groups = []
+        by_model: dict[str, list[int]] = {}
+        for e, s in enumerate(specs):
+            by_model.setdefault(s.model, []).append(e)
+        if not by_model:
+            by_model["ideal"] = []
+        for name, edges in by_model.items():
+            model = CHANNELS[name]
+            rngs = [stream(seed, "channel", *pairs[e]) for e in edges]
+            self.groups.append((model, _i64(edges), [specs[e] for e in edges], rngs))
 
-Receive = Callable[[float], Fields]  # a channel's receive
-_NONE: Mapping[str, Fields] = MappingProxyType({})  # no pinned leader (shared, read-only)
+    def history(self, dt_control: float) -> int:
+        return max(model.history_steps(specs, dt_control) for model, _, specs, _ in self.groups)
 
+    def states(self, B: int) -> list[np.ndarray]:
+        return [_f64((B, len(edges), model.n_state)) for model, edges, _, _ in self.groups]
 
-@dataclass(frozen=True, slots=True)
-class _Follower:
-    """What the loop needs per follower, resolved once: its controller, its incoming channels
-    split into neighbours and pinned leaders, and its (static) edge weights."""
-
-    name: str
-    controller: Controller
-    neighbours: tuple[tuple[str, Receive], ...]  # (j, channel j -> i's receive)
-    leaders: tuple[tuple[str, Receive], ...]
-    a: dict[str, float]
-    b: dict[str, float]
-
-    def inbox(self, t: float, dt: float, q: np.ndarray, qd: np.ndarray) -> Inbox:
-        """This follower's inbox now: its own state and what its incoming channels hold."""
-        nb = {}
-        for j, receive in self.neighbours:
-            nb[j] = receive(t)
-        ld: Mapping[str, Fields] = _NONE
-        if self.leaders:
-            ld = {}
-            for lead, receive in self.leaders:
-                ld[lead] = receive(t)
-        return make_inbox(t, dt, q, qd, nb, self.a, ld, self.b)
-
-    def inbox_again(self, t: float, prev: Inbox) -> Inbox:
-        """The inbox after round 1, every incoming channel asked again (once). An ideal
-        channel hands back the very mapping it handed back for `prev` (its live, read-only
-        view of the latest fields); when every channel does, a new inbox would hold exactly
-        the objects `prev` holds, so `prev` itself is returned."""
-        same = True
-        old = prev.neighbours
-        nb = {}
-        for j, receive in self.neighbours:
-            nb[j] = got = receive(t)
-            if got is not old.get(j):
-                same = False
-        ld: Mapping[str, Fields] = _NONE
-        if self.leaders:
-            old = prev.leaders
-            ld = {}
-            for lead, receive in self.leaders:
-                ld[lead] = got = receive(t)
-                if got is not old.get(lead):
-                    same = False
-        if same:
-            return prev
-        return make_inbox(t, prev.dt, prev.q, prev.qd, nb, self.a, ld, self.b)
-
-
-def _zero(t: float) -> float:
-    return 0.0
+    def bundle(self, steps: int, states: list[np.ndarray]) -> tuple:
+        return tuple(
+            (model.compiled(), edges, model.params(specs), model.draws(specs, rngs, steps), st)
+            for (model, edges, specs, rngs), st in zip(self.groups, states, strict=True)
+        )
 
 
 class Runner:
-    """Holds the world, the channels and one controller per follower (serving every lane).
+    """Holds the world, one MjData per lane, the law and the network's arrays; runs once."""
 
-    Speed (the loop runs tens of thousands of times in gain sweeps): per-follower lookups
-    (controller, incoming channels, weights) are resolved once here; each round-0 message is a
-    row of ONE read-only copy of the sensed state, a leader's message the rows of one read-only
-    block; only round-1 (published) fields are copied field by field (`comms.freeze`), since a
-    controller may publish its own arrays. In a sweep, lanes share the per-step cost of the
-    communication and of the controllers' numpy calls.
-    """
-
-    def __init__(self, loaded: Loaded, lanes: Sequence[LaneGainsSpec] | None = None) -> None:
-        self.loaded = loaded
+    def __init__(
+        self,
+        loaded: Loaded,
+        lanes: Sequence[LaneGains] | None = None,
+        hooks: Sequence[Hook] = (),
+    ) -> None:
+        self.loaded = L = loaded
         self.world = World(loaded)
-        self.network = make_network(loaded)
-        self.lane_mode = lanes is not None
-        self.n_lanes = 1 if lanes is None else len(lanes)
-        if self.n_lanes < 1:
+        lanes = [loaded.gains] if lanes is None else list(lanes)
+        if not lanes:
             raise ValueError("lanes: at least one")
-        self.controllers = make_controllers(loaded, lanes)
-        # lane 0 is the world's own MjData; the others start from copies of its initial state
-        self.datas = [self.world.data] + [
-            copy.copy(self.world.data) for _ in range(self.n_lanes - 1)
-        ]
-        # Per lane: MjData and the views into its memory the loop uses (valid while it lives).
-        self._views = [
-            (d, d.qpos, d.qvel, d.qfrc_applied, d.ctrl, d.warning[_BADQACC]) for d in self.datas
-        ]
-        g = loaded.graph
-        self._a = {i: g.neighbours(i) for i in g.followers}
-        self._b = {i: g.pins(i) for i in g.followers}
-        tspec = loaded.spec.time
+        self.n_lanes = B = len(lanes)
+        g, tspec = L.graph, L.spec.time
+        self.m = m = L.plant.m
+        self.N = N = len(L.followers)
         self.dt_control = tspec.dt * tspec.control_every
-        # index arrays as intp: numpy's fancy indexing takes a slow path for other int types
-        self._qadr = np.stack([s.qadr for s in self.world.agents]).astype(np.intp)
-        self._dadr = np.stack([s.dadr for s in self.world.agents]).astype(np.intp)
-        self._act = np.stack([s.act for s in self.world.agents]).astype(np.intp)
-        self._dist = [loaded.disturbances.get(s.name) for s in self.world.agents]
-        # Every disturbance entry as one flat list of scalar evaluators, in the order of
-        # qfrc_applied[_dadr] (agents without a disturbance contribute zeros).
-        self._dist_fns = tuple(
-            f
-            for expr, slot in zip(self._dist, self.world.agents, strict=True)
-            for f in (
-                (e.scalar_fn for e in expr.exprs) if expr is not None else [_zero] * len(slot.dadr)
-            )
+        self.n_ctrl = round(tspec.duration / self.dt_control)
+        self.law = CONTROLLERS[L.spec.controller.type](m)
+        gains = [[lane[i] for i in L.followers] for lane in lanes]
+        self.datas = [self.world.data] + [copy.copy(self.world.data) for _ in range(B - 1)]
+        self.memory = LaneMemory.of(self.world.model, self.datas)
+        # the plants' coordinate maps (Plant.read / Plant.actuate), as the kernel applies them
+        self.qadr, self.dadr = _i64(self.world.qadr), _i64(self.world.dadr)
+        act = _i64(self.world.act)
+        model = self.world.model
+        self._sim = [
+            model._address, mj_step_address(), model.nq, model.nv, model.nu,
+            self.memory.table, _i64(np.arange(B)), self.qadr, self.dadr, act,
+        ]  # fmt: skip
+        # the network
+        F = 2 * m + self.law.n_published
+        FL = 3 * m
+        E, P, nL = len(g.senders), len(g.b), len(L.leaders)
+        fol_pairs = [
+            (g.followers[s], g.followers[r]) for s, r in zip(g.senders, g.receivers, strict=True)
+        ]
+        pin_pairs = [
+            (g.leaders[p], g.followers[r])
+            for p, r in zip(g.pin_leaders, g.pin_receivers, strict=True)
+        ]
+        self.fol_channels = _Channels([L.links[p] for p in fol_pairs], fol_pairs, L.spec.seed)
+        self.pin_channels = _Channels([L.links[p] for p in pin_pairs], pin_pairs, L.spec.seed)
+        H = self.fol_channels.history(self.dt_control)
+        HL = self.pin_channels.history(self.dt_control)
+        self._net = [
+            _f64((B, N, F)), _f64((B, E, F)), _f64((B, E)),
+            np.tile(g.a, (B, 1)), _i64(g.eoff), _i64(g.senders),
+            _f64((B, P, FL)), _f64((B, P)),
+            np.tile(g.b, (B, 1)), _i64(g.poff), _i64(g.pin_leaders),
+            _f64((B, N, H, F)), _f64(H), _f64((B, nL, HL, FL)), _f64(HL), _f64((B, nL, FL)),
+            _i64([H - 1, 0, H, HL - 1, 0, HL]),
+        ]  # fmt: skip
+        self._chan_states = (self.fol_channels.states(B), self.pin_channels.states(B))
+        publish, control, publishes = self.law.compiled()
+        rngs = [stream(L.spec.seed, "controller", i) for i in L.followers]
+        self._law = [
+            publish, control, publishes, self.law.gain_array(gains),
+            self.law.initial_state(gains, rngs), _f64((B, N, m)), _i64(self.law.env()),
+        ]  # fmt: skip
+        # hooks: the disturbance first (it sets qfrc_applied, plant forces add to it);
+        # divergence before any other stop
+        self.disturbance = Disturbance(
+            [L.disturbances.get(i) for i in L.followers], self.dadr, tspec.dt, tspec.control_every
         )
-        self._dist_values = scalar_list_fn(self._dist_fns)
-        self._publishes = any(c.publishes for c in self.controllers.values())
-        self._followers: list[_Follower] = []
-        for i in loaded.followers:
-            inc = self.network.incoming(i)
-            self._followers.append(
-                _Follower(
-                    name=i,
-                    controller=self.controllers[i],
-                    neighbours=tuple((j, inc[j].receive) for j in self._a[i]),
-                    leaders=tuple((lead, inc[lead].receive) for lead in self._b[i]),
-                    a=self._a[i],
-                    b=self._b[i],
-                )
+        bound = L.spec.divergence.max_abs_state
+        self.hooks: list[Hook] = [
+            self.disturbance,
+            *L.plant.hooks(self.world),
+            FiniteControl(),
+            StateBound(bound, self.qadr, self.dadr),
+            *hooks,
+        ]
+        self._ran = False
+
+    # -- the arrays as the kernel takes them ---------------------------------------------
+    def _chans(self, steps: int) -> tuple:
+        return (
+            self.fol_channels.bundle(steps, self._chan_states[0]),
+            self.pin_channels.bundle(steps, self._chan_states[1]),
+        )
+
+    def _hooks(self, k0: int, k1: int) -> tuple:
+        by_stage: dict[str, list] = {s: [] for s in STAGES}
+        for h in self.hooks:
+            fdata, idata = h.data(k0, k1)
+            by_stage[h.stage].append(
+                (h.compiled(), np.ascontiguousarray(fdata, float), _i64(idata))
             )
+        return tuple(tuple(by_stage[s]) for s in STAGES)
 
-    # -- one control step ---------------------------------------------------------------
-    def sense(self) -> tuple[np.ndarray, np.ndarray]:
-        """The followers' (q, q'): (agents, m) each, or (lanes, agents, m) with lanes."""
-        if not self.lane_mode:
-            d = self.world.data
-            return d.qpos[self._qadr], d.qvel[self._dadr]
-        return self._sense_lanes()
+    def _hooks_of(self, stage: str) -> list[Hook]:
+        return [h for h in self.hooks if h.stage == stage]
 
-    def _sense_lanes(self) -> tuple[np.ndarray, np.ndarray]:
-        """(q, q') of every lane, (lanes, agents, m) each: fresh copies."""
-        qadr, dadr = self._qadr, self._dadr
-        views = self._views
-        return np.stack([v[1][qadr] for v in views]), np.stack([v[2][dadr] for v in views])
-
-    def broadcast_leaders(self, t: float) -> tuple[np.ndarray, np.ndarray]:
-        qs, qds = [], []
-        for name, traj in self.loaded.leaders.items():
-            msg = self._leader_message(traj, t)
-            self.network.broadcast_frozen(name, t, msg)
-            qs.append(msg["q"])
-            qds.append(msg["qd"])
-        return np.array(qs), np.array(qds)
-
-    @staticmethod
-    def _leader_message(traj: LeaderTrajectory, t: float) -> dict[str, np.ndarray]:
-        """{"q", "qd", "qdd"} of a leader at t, frozen (for an expression leader: the rows of
-        one read-only block, evaluated without intermediate arrays)."""
-        if isinstance(traj, ExprTrajectory):
-            return freeze_rows(traj.state_values(t), _LEADER_FIELDS)
-        st = traj.state(t)
-        return freeze({"q": st.q, "qd": st.qd, "qdd": st.qdd})
-
-    def control_step(self, t: float) -> np.ndarray:
-        """Communicate and compute every follower's u at time t from the current state:
-        (agents, m), or (lanes, agents, m) with lanes.
-
-        Leaders must have broadcast for time t first (`broadcast_leaders`)."""
-        Q, QD = self.sense()
-        return self._control(t, Q, QD)
-
-    def _control(self, t: float, Q: np.ndarray, QD: np.ndarray) -> np.ndarray:
-        """`control_step` from the sensed state (Q, QD), (agents, m) or (lanes, agents, m):
-        fresh arrays that this call makes read-only and hands out (views) as the round-0
-        messages and the agents' own q, qd; the caller must not write to them afterwards."""
-        Q.setflags(write=False)
-        QD.setflags(write=False)
-        dt = self.dt_control
-        net = self.network
-        send = net.broadcast_frozen
-        fol = self._followers
-        own = [(Q[..., k, :], QD[..., k, :]) for k in range(len(fol))]
-        for f, (q, qd) in zip(fol, own, strict=True):
-            send(f.name, t, {"q": q, "qd": qd})
-        inboxes = [f.inbox(t, dt, q, qd) for f, (q, qd) in zip(fol, own, strict=True)]
-        if self._publishes:
-            for f, inbox in zip(fol, inboxes, strict=True):
-                net.broadcast(f.name, t, f.controller.publish(inbox))
-            inboxes = [f.inbox_again(t, ib) for f, ib in zip(fol, inboxes, strict=True)]
-        us = [f.controller.control(ib) for f, ib in zip(fol, inboxes, strict=True)]
-        return np.stack(us, axis=-2)
-
-    def _disturbance(self, t: float) -> list[float]:
-        """d_i(t) of every agent, flat in the order of qfrc_applied[_dadr]."""
-        try:
-            vals = self._dist_values(t)
-            s = sum(vals)
-            if s - s == 0.0:  # all finite (or a finite sum that overflowed: checked below)
-                return vals
-        except (ArithmeticError, ValueError):
-            pass
-        out: list[float] = []  # the slow path: each VectorExpr reports its own failure
-        for expr, slot in zip(self._dist, self.world.agents, strict=True):
-            out += [0.0] * len(slot.dadr) if expr is None else expr.values(t)
+    def leader_rows(self, t: np.ndarray) -> np.ndarray:
+        """(len(t), n_leaders, 3m): [q_L | q_L' | q_L''] of every leader at times t."""
+        out = np.empty((len(t), len(self.loaded.leaders), 3 * self.m))
+        for li, traj in enumerate(self.loaded.leaders.values()):
+            q, qd, qdd = traj.sample(t)
+            out[:, li] = np.concatenate([q, qd, qdd], axis=1)
         return out
 
-    # -- the loop -----------------------------------------------------------------------
-    def _check(self, t: float, U: np.ndarray, lane: int = 0) -> Divergence | None:
-        """Why lane `lane` has diverged at t (U: its (agents, m) control), or None."""
-        d = self.datas[lane]
-        bound = self.loaded.spec.divergence.max_abs_state
-        if d.warning[_BADQACC].number > 0:
-            return Divergence(t, self._worst_agent(d), "MuJoCo reported a non-finite acceleration")
-        q, qd = d.qpos[self._qadr], d.qvel[self._dadr]
-        worst = max(np.abs(q).max(), np.abs(qd).max())
-        if worst <= bound and np.isfinite(U).all():  # fast path (a NaN fails the comparison)
-            return None
-        for k, slot in enumerate(self.world.agents):
-            for label, vals in (("u", U[k]), ("q", q[k]), ("qd", qd[k])):
-                if not np.all(np.isfinite(vals)):
-                    return Divergence(t, slot.name, f"non-finite {label}")
-                if label != "u" and np.max(np.abs(vals)) > bound:
-                    return Divergence(
-                        t, slot.name, f"|{label}| = {np.max(np.abs(vals)):.3g} exceeds {bound:g}"
-                    )
-        return None
+    def _keep(self, keep: np.ndarray) -> None:
+        """Drop the lanes not in `keep` (bool, current batch) from every batch array."""
+        self._sim[5], self._sim[6] = self._sim[5][keep], self._sim[6][keep]
+        for j in (0, 1, 2, 3, 6, 7, 8, 11, 13, 15):
+            self._net[j] = np.ascontiguousarray(self._net[j][keep])
+        for j in (3, 4, 5):
+            self._law[j] = np.ascontiguousarray(self._law[j][keep])
+        self._chan_states = tuple(
+            [np.ascontiguousarray(s[keep]) for s in states] for states in self._chan_states
+        )
 
-    def _worst_agent(self, d: mujoco.MjData) -> str:
-        acc = [np.max(np.abs(d.qacc[s.dadr])) for s in self.world.agents]
-        return self.world.agents[int(np.nanargmax(acc))].name if acc else "?"
+    # -- one control step, for tests and tools ---------------------------------------------
+    def control_step(self, t: float, leaders: np.ndarray | None = None) -> np.ndarray:
+        """u (B, N, m) at time t from the lanes' current MjData states (no physics step):
+        sense, both communication rounds, the law. `leaders` (n_leaders, 3m) overrides the
+        leaders' broadcast. Advances the law's and the channels' state like a loop step."""
+        row = self.leader_rows(np.array([t]))[0] if leaders is None else leaders
+        sim, net, law = tuple(self._sim), tuple(self._net), tuple(self._law)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", NumbaExperimentalFeatureWarning)
+            K.sense(sim, net[0], self.m)
+            K.communicate_and_control(
+                t, 0, self.dt_control, self.m, net, law, self._chans(1), np.ascontiguousarray(row)
+            )
+        return law[5].copy()
 
-    def run(self, record_frames: bool = True, abort: Abort | None = None) -> Result:
-        """Simulate the whole scenario (no lanes). `abort(t, U)` is asked after every control
-        step; a non-None answer stops the run early and is kept in `Result.aborted` (sweeps use
-        it to stop a sample as soon as it breaks an effort bound)."""
-        if self.lane_mode:
-            raise ValueError("this runner has lanes: use run_lanes()")
-        lane_abort: LaneAbort | None = None
-        if abort is not None:
-
-            def lane_abort(t: float, U: np.ndarray) -> Mapping[int, str]:
-                why = abort(t, U[0])
-                return {} if why is None else {0: why}
-
-        return self._loop(record_frames, lane_abort)[0]
-
-    def run_lanes(self, abort: LaneAbort | None = None) -> list[Result]:
-        """Simulate every lane (no frames); `abort(t, U)` with U (lanes, agents, m) names the
-        lanes to stop (only running lanes are asked about). One Result per lane."""
-        if not self.lane_mode:
-            raise ValueError("this runner has no lanes: use run()")
-        return self._loop(False, abort)
-
-    def _loop(self, record_frames: bool, abort: LaneAbort | None) -> list[Result]:
-        L = self.loaded
-        tspec = L.spec.time
-        model = self.world.model
-        B = self.n_lanes
-        lanes = self.lane_mode
-        n_sub = tspec.control_every
-        n_ctrl = round(tspec.duration / self.dt_control)
-        nA, nL, dim = len(L.followers), len(L.leaders), L.plant.m
-        T = np.zeros(n_ctrl)
-        Q, QD, U = (np.zeros((n_ctrl, B, nA, dim)) for _ in range(3))
-        D = np.zeros((n_ctrl, nA, dim))  # the disturbance is the same in every lane
-        QL, QDL = (np.zeros((n_ctrl, nL, dim)) for _ in range(2))
-        D_flat = D.reshape(n_ctrl, nA * dim)
-        frame_dt = 1.0 / L.spec.record.rate_hz
-        ft, fx, fq, fl = [], [], [], []
-        next_frame = 0.0
+    # -- the run -----------------------------------------------------------------------------
+    def run(self, record_frames: bool = False) -> list[Result]:
+        """Simulate every lane to the end (or its stop); one Result per lane. Frames of lane 0
+        at the scenario's `record.rate_hz` when `record_frames`."""
+        if self._ran:
+            raise RuntimeError("a Runner runs once: make a new one")
+        self._ran = True
+        L, B, N, m, n = self.loaded, self.n_lanes, self.N, self.m, self.n_ctrl
+        nL, nq = len(L.leaders), self.world.model.nq
+        T = _f64(n)
+        Q, QD, U = _f64((n, B, N, m)), _f64((n, B, N, m)), _f64((n, B, N, m))
+        D = _f64((n, N, m))
+        QL, QDL = _f64((n, nL, m)), _f64((n, nL, m))
+        frame_idx = (
+            frame_schedule(n, self.dt_control, L.spec.record.rate_hz)
+            if record_frames
+            else np.full(n, -1, dtype=np.int64)
+        )
+        frames = _f64((int(frame_idx.max()) + 1 if n else 0, nq))
+        steps = np.zeros(B, dtype=np.int64)
+        stop = np.full((B, 4), -1, dtype=np.int64)
+        rec = (T, Q, QD, U, frame_idx, frames, steps, stop, np.zeros(B, dtype=np.bool_))
+        timing = (L.spec.time.dt, self.dt_control, L.spec.time.control_every)
+        per_step = 8 * (L.spec.time.control_every * N * m + 3 * nL * m + 1)
+        chunk = max(1, min(MAX_CHUNK, CHUNK_BYTES // per_step))
+        done = np.full(B, n, dtype=np.int64)
         divergence: list[Divergence | None] = [None] * B
         aborted: list[str | None] = [None] * B
-        done = [0] * B  # control steps recorded per lane
-        steps = [0] * B  # physics steps per lane
-        active = list(range(B))
-        views = self._views
-        sense = self._sense_lanes
-        act = self._act
-        dadr_flat = self._dadr.reshape(-1)
-        bound = L.spec.divergence.max_abs_state
-        leaders = [(name, traj, li) for li, (name, traj) in enumerate(L.leaders.items())]
-        send = self.network.broadcast_frozen
-        dt_control, dt = self.dt_control, tspec.dt
-        step = mujoco.mj_step
-        control = self._control
-        disturbance = self._disturbance
-        d0 = self.datas[0]
-        q, qd = sense()  # fresh copies, also checked below
+        stages = {1: self._hooks_of("after_control"), 2: self._hooks_of("after_step")}
+        k = 0
         t0 = time.perf_counter()
-        with np.errstate(all="ignore"):  # a diverging lane's numbers are caught, not warned
-            for k in range(n_ctrl):
-                t = k * dt_control
-                QL_k, QDL_k = QL[k], QDL[k]
-                for name, traj, li in leaders:
-                    msg = self._leader_message(traj, t)
-                    send(name, t, msg)
-                    QL_k[li] = msg["q"]
-                    QDL_k[li] = msg["qd"]
-                if record_frames and t >= next_frame - 1e-9:
-                    ft.append(t)
-                    fx.append(d0.xpos.copy())
-                    fq.append(d0.xquat.copy())
-                    fl.append(QL_k.copy())
-                    next_frame += frame_dt
-                U_k = control(t, q, qd) if lanes else control(t, q[0], qd[0])[None]
-                T[k] = t
-                Q[k] = q
-                QD[k] = qd
-                U[k] = U_k
-                bad_u = ~np.isfinite(U_k).all(axis=(1, 2))
-                for b in active:
-                    done[b] = k + 1
-                if bad_u.any():
-                    for b in [b for b in active if bad_u[b]]:
-                        divergence[b] = self._check(t, U_k[b], b)
-                        active.remove(b)
-                for b in active:
-                    views[b][4][act] = U_k[b]
-                for sub in range(n_sub):
-                    vals = disturbance((k * n_sub + sub) * dt)
-                    neg = [-v for v in vals]
-                    if sub == 0:
-                        D_flat[k] = vals
-                    for b in active:
-                        v = views[b]
-                        v[3][dadr_flat] = neg
-                        step(model, v[0])
-                        steps[b] += 1
-                q, qd = sense()
-                # fast divergence check (the state is finite and within bound, MuJoCo is happy);
-                # anything else goes to _check, which tells why (or clears a false alarm).
-                ok = (np.abs(q) <= bound).all(axis=(1, 2)) & (np.abs(qd) <= bound).all(axis=(1, 2))
-                for b in list(active):
-                    if views[b][5].number > 0 or not ok[b]:
-                        why = self._check(t + dt_control, U_k[b], b)
-                        if why is not None:
-                            divergence[b] = why
-                            active.remove(b)
-                if abort is not None and active:
-                    for b, why in abort(t, U_k).items():
-                        if b in active:
-                            aborted[b] = why
-                            active.remove(b)
-                if not active:
-                    break
-        loop_time = time.perf_counter() - t0
-        frames = None
-        if record_frames and ft:
-            frames = Frames(np.array(ft), np.array(fx), np.array(fq), np.array(fl))
-        out = []
-        for b in range(B):
-            n = done[b]
-            out.append(
-                Result(
-                    name=L.spec.name,
-                    agents=list(L.followers),
-                    leaders=list(L.leaders),
-                    coords=list(L.plant.coords),
-                    t=T[:n],
-                    q=Q[:n, b],
-                    qd=QD[:n, b],
-                    u=U[:n, b],
-                    d=D[:n],
-                    q_leaders=QL[:n],
-                    qd_leaders=QDL[:n],
-                    frames=frames if b == 0 else None,
-                    divergence=divergence[b],
-                    aborted=aborted[b],
-                    loop_time_s=loop_time,
-                    steps=steps[b],
+        with np.errstate(all="ignore"), warnings.catch_warnings():
+            # a diverging lane's numbers are caught, not warned; first-class functions are
+            # numba's "experimental" feature the loop is built on (mjsync.loop.abi)
+            warnings.simplefilter("ignore", NumbaExperimentalFeatureWarning)
+            while k < n and len(self._sim[6]):
+                k1 = min(n, k + chunk)
+                lead = self.leader_rows(np.arange(k, k1) * self.dt_control)
+                hooks = self._hooks(k, k1)
+                k_next = K.run_chunk(
+                    k, k1, timing, tuple(self._sim), tuple(self._net), tuple(self._law),
+                    self._chans(k1 - k), hooks, rec, lead,
+                )  # fmt: skip
+                QL[k:k_next], QDL[k:k_next] = (
+                    lead[: k_next - k, :, :m],
+                    lead[: k_next - k, :, m : 2 * m],
                 )
+                D[k:k_next] = self.disturbance.at_control_steps(hooks[0][0][1])[: k_next - k]
+                ids = self._sim[6]
+                hit = stop[ids, 0] >= 0
+                for lid in ids[hit]:
+                    ks, stage, h, code = (int(v) for v in stop[lid])
+                    hook = stages[stage][h]
+                    ctx = StopContext(
+                        self.datas[lid], U[ks, lid], ks * self.dt_control, self.dt_control,
+                        list(L.followers), list(L.plant.coords), self.qadr, self.dadr,
+                        L.spec.divergence.max_abs_state,
+                    )  # fmt: skip
+                    why = hook.reason(code, ctx)
+                    if hook.outcome == "diverged":
+                        divergence[lid] = why  # type: ignore[assignment]
+                    else:
+                        aborted[lid] = str(why)
+                    done[lid] = ks + 1
+                if hit.any():
+                    self._keep(~hit)
+                k = k_next
+        loop_time = time.perf_counter() - t0
+        fr = None
+        if record_frames and len(frames):
+            ks = np.flatnonzero((frame_idx >= 0) & (np.arange(n) < done[0]))
+            fr = Frames(T[ks], frames[frame_idx[ks]], QL[ks])
+        return [
+            Result(
+                name=L.spec.name,
+                agents=list(L.followers),
+                leaders=list(L.leaders),
+                coords=list(L.plant.coords),
+                t=T[: done[b]],
+                q=Q[: done[b], b],
+                qd=QD[: done[b], b],
+                u=U[: done[b], b],
+                d=D[: done[b]],
+                q_leaders=QL[: done[b]],
+                qd_leaders=QDL[: done[b]],
+                frames=fr if b == 0 else None,
+                divergence=divergence[b],
+                aborted=aborted[b],
+                loop_time_s=loop_time,
+                steps=int(steps[b]),
             )
-        return out
+            for b in range(B)
+        ]
+
+
+def run_one(loaded: Loaded, record_frames: bool = False, hooks: Sequence[Hook] = ()) -> Result:
+    """A single run (B = 1) of the scenario with its own gains."""
+    return Runner(loaded, hooks=hooks).run(record_frames=record_frames)[0]

@@ -14,18 +14,20 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 import numpy as np
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
+from mjsync.channels import AnyChannelSpec, ChannelSpec
 from mjsync.controllers import CONTROLLERS, Gains
 from mjsync.expr import ExprError, VectorExpr
-from mjsync.graph import Graph, GraphError
+from mjsync.graph import Graph, GraphError, generate
 from mjsync.leaders import ExprTrajectory
 from mjsync.plants import PLANTS, Plant
 from mjsync.plants.base import PlantParams
+from mjsync.rng import stream
 
 SCHEMA_VERSION = 1
 NAME_PATTERN = r"^[A-Za-z][A-Za-z0-9_]*$"
@@ -74,6 +76,20 @@ class AgentSpec(Strict):
     qd0: list[float] | None = None
 
 
+class AgentsGenerator(Strict):
+    """`count` followers named <prefix>1 .. <prefix>count, parameters spread at random."""
+
+    count: int = Field(ge=1, le=100_000)
+    prefix: str = Field("f", pattern=NAME_PATTERN)
+    params: dict[str, float] = Field(default_factory=dict)
+    spread: dict[str, float] = Field(
+        default_factory=dict,
+        description="relative spread s: the parameter is drawn uniformly in p (1 +- s)",
+    )
+    q0: list[float] | None = None
+    qd0: list[float] | None = None
+
+
 class TrajectorySpec(Strict):
     expr: list[Expr] = Field(min_length=1, description="one expression in t per coordinate")
 
@@ -87,8 +103,20 @@ class WeightsSpec(Strict):
     a: float = Field(1.0, gt=0, description="a_ij of edges listed without a weight")
 
 
+class GeneratorSpec(Strict):
+    """Edges from a named graph generator (mjsync.graph.generate), seeded by the scenario."""
+
+    kind: Literal["ring", "grid", "random_geometric", "erdos_renyi"]
+    neighbours: int = Field(1, ge=1, description="ring: i ~ i +- 1..neighbours")
+    chords: int = Field(0, ge=0, description="ring: random chords added")
+    rows: int | None = Field(None, ge=1, description="grid: rows (count must divide)")
+    radius: float | None = Field(None, gt=0, description="random_geometric: edge distance")
+    p: float | None = Field(None, gt=0, le=1, description="erdos_renyi: edge probability")
+
+
 class NetworkSpec(Strict):
     edges: list[tuple[str, str] | tuple[str, str, float]] = Field(default_factory=list)
+    generator: GeneratorSpec | None = None
     directed: bool = Field(False, description="if true, [j, i] means i hears j only")
     pins: dict[str, dict[str, float]] = Field(default_factory=dict, description="{i: {l: b_il}}")
     weights: WeightsSpec = Field(default_factory=WeightsSpec)
@@ -99,12 +127,17 @@ class DisturbanceSpec(Strict):
     expr: list[Expr] = Field(min_length=1, description="d_i(t), enters M q'' + ... + d = u")
 
 
-class ChannelSpec(Strict):
-    model: Literal["ideal"] = "ideal"
+class LinkSpec(Strict):
+    """The channel model of one directed link sender -> receiver (a follower or a leader)."""
+
+    sender: str = Field(alias="from")
+    receiver: str = Field(alias="to")
+    channel: AnyChannelSpec
 
 
 class CommsSpec(Strict):
-    default: ChannelSpec = Field(default_factory=ChannelSpec)
+    default: AnyChannelSpec = Field(default_factory=AnyChannelSpec)
+    links: list[LinkSpec] = Field(default_factory=list)
 
 
 class ControllerSpec(Strict):
@@ -134,6 +167,9 @@ class CheckSpec(Strict):
 
 class RecordSpec(Strict):
     rate_hz: float = Field(50.0, gt=0, description="pose frames per second in the recording")
+    every: int = Field(
+        1, ge=1, description="trajectory.npz and the recording's series keep every k-th step"
+    )
 
 
 class DivergenceSpec(Strict):
@@ -147,7 +183,7 @@ class Scenario(Strict):
     seed: int = 0
     time: TimeSpec
     plant: PlantSpec
-    agents: list[AgentSpec] = Field(min_length=1)
+    agents: Annotated[list[AgentSpec], Field(min_length=1)] | AgentsGenerator
     leaders: list[LeaderSpec] = Field(min_length=1)
     network: NetworkSpec
     disturbance: dict[str, DisturbanceSpec] = Field(default_factory=dict)
@@ -157,6 +193,16 @@ class Scenario(Strict):
     checks: list[CheckSpec] = Field(default_factory=list)
     record: RecordSpec = Field(default_factory=RecordSpec)
     divergence: DivergenceSpec = Field(default_factory=DivergenceSpec)
+
+
+def _subclasses(cls: type) -> set[str]:
+    out = set()
+    for sub in cls.__subclasses__():
+        out |= {sub.__name__} | _subclasses(sub)
+    return out
+
+
+_MODEL_NAMES = frozenset(_subclasses(BaseModel))
 
 
 @dataclass(frozen=True)
@@ -172,6 +218,7 @@ class Loaded:
     leaders: dict[str, ExprTrajectory]
     disturbances: dict[str, VectorExpr]
     graph: Graph
+    links: dict[tuple[str, str], ChannelSpec]  # (sender, receiver) -> its channel model
     gains: dict[str, Gains]
     windows: dict[str, tuple[float, float]]
 
@@ -229,11 +276,23 @@ def key_path(loc: tuple[Any, ...]) -> str:
     return out
 
 
-def first_error(file: Path, err: ValidationError, prefix: str = "") -> ScenarioError:
-    e = err.errors()[0]
-    loc = tuple(
-        p for p in e["loc"] if not (isinstance(p, str) and p.startswith(("tuple[", "function-")))
+# a union's member as pydantic names it in an error's location (not a key of the file)
+_TYPE_MISMATCH = ("list_type", "dict_type", "model_type", "model_attributes_type")
+
+
+def _branch(part: object) -> bool:
+    return isinstance(part, str) and (
+        part.startswith(("tuple[", "function-", "list[", "dict[")) or part in _MODEL_NAMES
     )
+
+
+def first_error(file: Path, err: ValidationError, prefix: str = "") -> ScenarioError:
+    """The error to report: the first, preferring (in a union: `agents` is a list or a
+    generator) a member whose type the input has over 'should be a valid list'."""
+    errors = err.errors()
+    fitting = [e for e in errors if e["type"] not in _TYPE_MISMATCH]
+    e = fitting[0] if fitting else errors[0]
+    loc = tuple(p for p in e["loc"] if not _branch(p))
     path = key_path(loc)
     if prefix:
         path = prefix + ("." + path if path and not path.startswith("[") else path)
@@ -250,7 +309,7 @@ def first_error(file: Path, err: ValidationError, prefix: str = "") -> ScenarioE
             and not isinstance(e["input"], dict | list)
         ):
             reason += f" (got {e['input']!r})"
-    more = len(err.errors()) - 1
+    more = len(fitting if fitting else errors) - 1
     if more:
         reason += f" (and {more} more error{'s' if more > 1 else ''})"
     return ScenarioError(file, path, reason)
@@ -295,29 +354,34 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
     def fail(path: str, reason: str) -> ScenarioError:
         return ScenarioError(file, path, reason)
 
-    names = [a.name for a in spec.agents]
-    for k, n in enumerate(names):
-        if n in names[:k]:
-            raise fail(f"agents[{k}].name", f"duplicate agent name '{n}'")
+    agents = _agents(spec, file)
+    names = [a.name for a, _ in agents]
+    known = set(names)
+    if len(known) < len(names):
+        seen: set[str] = set()
+        for (_, where), n in zip(agents, names, strict=True):
+            if n in seen:
+                raise fail(f"{where}.name", f"duplicate agent name '{n}'")
+            seen.add(n)
     lnames = [ldr.name for ldr in spec.leaders]
     for k, n in enumerate(lnames):
-        if n in lnames[:k] or n in names:
+        if n in lnames[:k] or n in known:
             raise fail(f"leaders[{k}].name", f"duplicate name '{n}'")
-    fol_list = ", ".join(names)
+    fol_list = _names(names)
 
     params, q0, qd0 = {}, {}, {}
-    for k, a in enumerate(spec.agents):
+    for a, where in agents:
         try:
             params[a.name] = plant.parse_params(a.params)
         except ValidationError as err:
-            raise first_error(file, err, prefix=f"agents[{k}].params") from None
+            raise first_error(file, err, prefix=f"{where}.params") from None
         try:
             plant.spec(params[a.name])  # realizability (e.g. positive inertias)
         except ValueError as e:
-            raise fail(f"agents[{k}].params", str(e)) from None
+            raise fail(f"{where}.params", str(e)) from None
         for key, val in (("q0", a.q0), ("qd0", a.qd0)):
             if val is not None and len(val) != m:
-                raise fail(f"agents[{k}].{key}", f"needs {m} values ({', '.join(plant.coords)})")
+                raise fail(f"{where}.{key}", f"needs {m} values ({', '.join(plant.coords)})")
         q0[a.name] = np.array(a.q0 if a.q0 is not None else np.zeros(m), dtype=float)
         qd0[a.name] = np.array(a.qd0 if a.qd0 is not None else np.zeros(m), dtype=float)
 
@@ -330,9 +394,11 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
 
     net = spec.network
     edges = []
+    if net.generator is not None:
+        edges = _generated_edges(spec, names, file)
     for k, e in enumerate(net.edges):
         for end in e[:2]:
-            if end not in names:
+            if end not in known:
                 raise fail(
                     f"network.edges[{k}]", f"unknown follower '{end}' (followers: {fol_list})"
                 )
@@ -341,7 +407,7 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
             raise fail(f"network.edges[{k}]", f"weight must be > 0, got {w}")
         edges.append((e[0], e[1], float(w)))
     for i, row in net.pins.items():
-        if i not in names:
+        if i not in known:
             raise fail(f"network.pins.{i}", f"unknown follower '{i}' (followers: {fol_list})")
         for ldr, w in row.items():
             if ldr not in lnames:
@@ -351,13 +417,20 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
                 )
             if w <= 0:
                 raise fail(f"network.pins.{i}.{ldr}", f"pin weight must be > 0, got {w}")
-    graph = Graph.build(names, lnames, edges, net.pins, directed=net.directed)
+    try:
+        graph = Graph.build(names, lnames, edges, net.pins, directed=net.directed)
+    except GraphError as e:
+        raise fail("network", str(e)) from None
 
     disturbances = {}
     for i, d in spec.disturbance.items():
-        if i not in names:
+        if i != ALL and i not in known:
             raise fail(f"disturbance.{i}", f"unknown follower '{i}' (followers: {fol_list})")
         disturbances[i] = _vector(file, f"disturbance.{i}.expr", d.expr, m)
+    if ALL in disturbances:
+        every = disturbances.pop(ALL)
+        disturbances = {i: disturbances.get(i, every) for i in names}
+    links = _links(spec, graph, file)
 
     ctl = spec.controller
     if ctl.type not in CONTROLLERS:
@@ -367,7 +440,7 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
         )
     cls = CONTROLLERS[ctl.type]
     for i in ctl.per_agent:
-        if i not in names:
+        if i not in known:
             raise fail(
                 f"controller.per_agent.{i}", f"unknown follower '{i}' (followers: {fol_list})"
             )
@@ -413,7 +486,88 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
                 raise fail(f"checks[{k}].{key}", "bound must be finite")
     if spec.time.dt * spec.time.control_every > T:
         raise fail("time", "control period dt * control_every exceeds the duration")
-    return Loaded(spec, file, plant, params, q0, qd0, leaders, disturbances, graph, gains, windows)
+    return Loaded(
+        spec, file, plant, params, q0, qd0, leaders, disturbances, graph, links, gains, windows
+    )
+
+
+ALL = "*"  # disturbance key: every follower without an entry of its own
+
+
+def _names(names: list[str], limit: int = 8) -> str:
+    return ", ".join(names[:limit]) + (f", ... ({len(names)} in all)" if len(names) > limit else "")
+
+
+def _agents(spec: Scenario, file: Path) -> list[tuple[AgentSpec, str]]:
+    """The followers as (AgentSpec, key path), listed or generated (parameters drawn from the
+    scenario's stream "agents": p (1 + s U(-1, 1)) for each parameter with a spread s)."""
+    if isinstance(spec.agents, list):
+        return [(a, f"agents[{k}]") for k, a in enumerate(spec.agents)]
+    gen = spec.agents
+    for key in gen.spread:
+        if key not in gen.params:
+            raise ScenarioError(file, f"agents.spread.{key}", "no such entry in agents.params")
+        if not (0 <= gen.spread[key] < 1):
+            raise ScenarioError(file, f"agents.spread.{key}", "must be in [0, 1)")
+    rng = stream(spec.seed, "agents")
+    keys = list(gen.spread)
+    u = rng.uniform(-1.0, 1.0, (gen.count, len(keys)))
+    out = []
+    for k in range(gen.count):
+        params = dict(gen.params)
+        for j, key in enumerate(keys):
+            params[key] = gen.params[key] * (1.0 + gen.spread[key] * u[k, j])
+        a = AgentSpec(name=f"{gen.prefix}{k + 1}", params=params, q0=gen.q0, qd0=gen.qd0)
+        out.append((a, "agents"))
+    return out
+
+
+def _generated_edges(spec: Scenario, names: list[str], file: Path) -> list[tuple[str, str, float]]:
+    gen = spec.network.generator
+    assert gen is not None
+    n = len(names)
+    opts: dict[str, float] = {"neighbours": gen.neighbours, "chords": gen.chords}
+    need = {"grid": "rows", "random_geometric": "radius", "erdos_renyi": "p"}.get(gen.kind)
+    if need is not None:
+        val = getattr(gen, need)
+        if val is None:
+            raise ScenarioError(file, f"network.generator.{need}", f"required for {gen.kind}")
+        opts[need] = val
+    if gen.kind == "grid" and n % int(opts["rows"]) != 0:
+        raise ScenarioError(
+            file, "network.generator.rows", f"{n} followers do not fill {opts['rows']} rows"
+        )
+    if gen.kind == "ring" and gen.neighbours >= max(n / 2, 1):
+        raise ScenarioError(
+            file, "network.generator.neighbours", f"must be < {n} / 2 for a ring of {n}"
+        )
+    seed = int(stream(spec.seed, "network").integers(2**31))
+    w = spec.network.weights.a
+    return [(names[j], names[i], w) for j, i in generate(gen.kind, n, opts, seed)]
+
+
+def _links(spec: Scenario, graph: Graph, file: Path) -> dict[tuple[str, str], ChannelSpec]:
+    """The channel model of every directed link: comms.default unless comms.links names it."""
+    out: dict[tuple[str, str], ChannelSpec] = {}
+    default = spec.comms.default
+    for s, r in zip(graph.senders, graph.receivers, strict=True):
+        out[(graph.followers[s], graph.followers[r])] = default
+    for p, r in zip(graph.pin_leaders, graph.pin_receivers, strict=True):
+        out[(graph.leaders[p], graph.followers[r])] = default
+    given: set[tuple[str, str]] = set()
+    for k, link in enumerate(spec.comms.links):
+        key = (link.sender, link.receiver)
+        if key not in out:
+            raise ScenarioError(
+                file,
+                f"comms.links[{k}]",
+                f"no link {link.sender} -> {link.receiver} in the network",
+            )
+        if key in given:
+            raise ScenarioError(file, f"comms.links[{k}]", "this link is given twice")
+        given.add(key)
+        out[key] = link.channel
+    return out
 
 
 # Top-level keys that a child replaces as a whole: gains belong to one controller type.

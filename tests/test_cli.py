@@ -155,16 +155,6 @@ def test_view_missing_file_exit_2(tmp_path: Path) -> None:
     assert r.returncode == 2 and "no such recording file" in r.stderr
 
 
-def test_abort_hook_stops_early_and_is_reported(variant) -> None:
-    from mjsync.runner import Runner
-    from mjsync.scenario import load
-
-    runner = Runner(load(variant(SHORT)))
-    res = runner.run(record_frames=False, abort=lambda t, U: "late" if t >= 0.25 else None)
-    assert res.aborted == "late" and res.divergence is None
-    assert abs(res.t[-1] - 0.25) < 1e-9 and len(res.t) == 251
-
-
 def test_extends_merges_parent_and_replaces_controller(tmp_path: Path) -> None:
     from mjsync.paths import scenarios_dir
     from mjsync.scenario import load

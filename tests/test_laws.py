@@ -1,238 +1,293 @@
-"""Each control law against its equations written in vector form.
+"""Each control law three ways: its numba kernel (what the loop runs), its numpy reference on the
+batched arrays (the readable form), and its equations written once more per agent as plain
+vectors. Kernel and reference must agree bit for bit (the NN's robust-term norm to rounding: numpy
+sums it pairwise); the per-agent equations agree bit for bit for RISE and sliding mode, to
+rounding for the NN law (its inner products are library sums there).
 
-The controllers evaluate their laws in plain float arithmetic for speed (`controllers.base`). Here
-the equations of each module's docstring are written once more, directly as numpy vectors, and
-fed the same random inboxes (neighbours, a pinned leader, round-1 fields) for several control
-steps: RISE and sliding mode must agree bit for bit (same operations, same order), the NN law to
-rounding (its inner products are exactly rounded sums, numpy's are not).
+The inputs are random: a 5-follower network with two pinned followers, 3 lanes with different
+gains per lane and per follower, fresh random states and messages every step.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
 from mjsync.controllers import CONTROLLERS
-from mjsync.controllers.base import make_inbox
+from mjsync.controllers.base import Law
+from mjsync.graph import Graph
 from mjsync.rng import stream
 
 STEPS = 6
 DT = 1e-3
-A = {"j1": 1.0, "j2": 0.5}  # two neighbours
-B = {"L": 4.0}  # one pinned leader
-
-
-def inboxes(m: int, seed: int, extra: str | None = None):
-    """Random inbox pairs (round 0, round 1) for STEPS steps; round 1 adds neighbours' `extra`."""
-    rng = np.random.default_rng(seed)
-    for k in range(STEPS):
-        q, qd = rng.uniform(-1, 1, m), rng.uniform(-1, 1, m)
-        nb = {j: {"q": rng.uniform(-1, 1, m), "qd": rng.uniform(-1, 1, m)} for j in A}
-        ld = {"L": {f: rng.uniform(-1, 1, m) for f in ("q", "qd", "qdd")}}
-        ib0 = make_inbox(k * DT, DT, q, qd, nb, A, ld, B)
-        nb1 = {j: {**f, extra: rng.uniform(-2, 2, m)} for j, f in nb.items()} if extra else nb
-        yield ib0, make_inbox(k * DT, DT, q, qd, nb1, A, ld, B)
-
-
-def consensus(ib, field: str) -> np.ndarray:
-    e = np.zeros_like(ib.q)
-    for j, a in ib.a.items():
-        e += a * (ib.neighbours[j][field] - (ib.q if field == "q" else ib.qd))
-    for leader, b in ib.b.items():
-        e += b * (ib.leaders[leader][field] - (ib.q if field == "q" else ib.qd))
-    return e
-
-
-def rise_reference(gains: dict, m: int) -> Callable:
-    """(2-5), (2-6), (2-13), (2-14) as vectors."""
-    k, a1, a2, chi = gains["k"], gains["alpha1"], gains["alpha2"], gains["chi"]
-    nu, e2_0 = np.zeros(m), None
-
-    def step(ib0, ib1) -> tuple[np.ndarray, np.ndarray]:
-        nonlocal nu, e2_0
-        e2 = consensus(ib0, "qd") + a1 * consensus(ib0, "q")
-        own = chi * np.sign(e2)
-        if e2_0 is None:
-            e2_0 = e2
-        nb = np.zeros(m)
-        for j, a in ib1.a.items():
-            nb += a * (own - ib1.neighbours[j]["chi_sgn_e2"])
-        u = (k + 1) * (e2 - e2_0) + nu
-        nu = nu + ib1.dt * ((k + 1) * a2 * e2 + sum(ib1.b.values()) * own + nb)
-        return own, u
-
-    return step
-
-
-def smc_reference(gains: dict, m: int) -> Callable:
-    """The sliding-mode reconstruction of shared/facts/baselines.md as vectors."""
-    alpha, beta, K, beta_s = gains["alpha"], gains["beta"], gains["K"], gains["beta_s"]
-    v = np.zeros(m)
-
-    def step(ib0, ib1) -> tuple[np.ndarray, np.ndarray]:
-        nonlocal v
-        own = v.copy()
-        mismatch = np.zeros(m)
-        for j, a in ib1.a.items():
-            mismatch += a * (v - ib1.neighbours[j]["v"])
-        for leader, b in ib1.b.items():
-            mismatch = mismatch + b * (v - ib1.leaders[leader]["qd"])
-        s = ib1.qd - (v + alpha * consensus(ib1, "q"))
-        u = -K * s - beta_s * np.sign(s)
-        v = v - ib1.dt * beta * np.sign(mismatch)
-        return own, u
-
-    return step
-
-
-def nn_reference(gains: dict, m: int, V: np.ndarray) -> Callable:
-    """The NN-adaptive reconstruction of shared/facts/baselines.md as vectors."""
-    W = np.zeros((V.shape[1], m))
-    sigmoid = gains.get("activation") == "sigmoid"
-    k_z, W_B = gains.get("k_z", 0.0), gains.get("W_B", 0.0)
-
-    def step(ib0, ib1) -> tuple[None, np.ndarray]:
-        nonlocal W
-        e, ed = consensus(ib1, "q"), consensus(ib1, "qd")
-        r = ed + gains["lam"] * e
-        z = np.concatenate(([1.0], ib1.q, ib1.qd, e, ed)) @ V
-        ph = 1.0 / (1.0 + np.exp(-z)) if sigmoid else np.tanh(z)
-        u = gains["c"] * r + W.T @ ph + k_z * (np.linalg.norm(W) + W_B) * r
-        weight = sum(ib1.a.values()) + sum(ib1.b.values())
-        W = W + ib1.dt * (gains["F"] * np.outer(ph, r) * weight - gains["kappa"] * gains["F"] * W)
-        return None, u
-
-    return step
-
+B = 3
+FOLLOWERS = ["f0", "f1", "f2", "f3", "f4"]
+EDGES = [("f0", "f1", 1.0), ("f1", "f2", 0.5), ("f2", "f3", 2.0), ("f3", "f4", 1.0),
+         ("f0", "f3", 0.7)]  # fmt: skip
+PINS = {"f0": {"L": 4.0}, "f2": {"L": 1.5}}
+GRAPH = Graph.build(FOLLOWERS, ["L"], EDGES, PINS)
 
 CASES = {
-    "rise": ({"k": 50.0, "alpha1": 6.0, "alpha2": 10.0, "chi": 200.0}, "chi_sgn_e2"),
-    "sliding_mode": ({"alpha": 10.0, "beta": 12.0, "K": 100.0, "beta_s": 40.0}, "v"),
-    "nn_adaptive": ({"lam": 15.0, "c": 50.0, "F": 50.0, "kappa": 0.01, "hidden": 8}, None),
-    # the NN law's options: sigmoid units and the robust term
-    "nn_adaptive/sigmoid+robust": (
-        {"lam": 8.0, "c": 30.0, "F": 20.0, "kappa": 0.05, "hidden": 6, "activation": "sigmoid",
-         "k_z": 0.5, "W_B": 2.0},
-        None,
-    ),
+    "rise": {"k": 50.0, "alpha1": 6.0, "alpha2": 10.0, "chi": 200.0},
+    "sliding_mode": {"alpha": 10.0, "beta": 12.0, "K": 100.0, "beta_s": 40.0},
+    "nn_adaptive": {"lam": 15.0, "c": 50.0, "F": 50.0, "kappa": 0.01, "hidden": 8},
+    # the NN law's options: sigmoid units, the robust term, fewer hidden units in one lane
+    "nn_adaptive/sigmoid+robust": {"lam": 8.0, "c": 30.0, "F": 20.0, "kappa": 0.05,
+                                   "hidden": 6, "activation": "sigmoid", "k_z": 0.5,
+                                   "W_B": 2.0},
 }  # fmt: skip
 
 
-def test_every_law_has_a_reference() -> None:
+def lane_gains(law: str, case: dict) -> list[list]:
+    """gains[b][i]: every float scaled per lane and follower; NN lane 1 with fewer units."""
+    model = CONTROLLERS[law].GainsModel
+    out = []
+    for b in range(B):
+        lane = []
+        for i in range(len(FOLLOWERS)):
+            g = {k: v * (1 + 0.1 * b + 0.03 * i) if isinstance(v, float) else v
+                 for k, v in case.items()}  # fmt: skip
+            if "hidden" in g and b == 1:
+                g["hidden"] = max(1, g["hidden"] - 3)
+            lane.append(model.model_validate(g))
+        out.append(lane)
+    return out
+
+
+class Case:
+    """The LAW arrays of one law on GRAPH, advanced with random inputs."""
+
+    def __init__(self, law_name: str, m: int, seed: int) -> None:
+        name = law_name.split("/")[0]
+        self.law: Law = CONTROLLERS[name](m)
+        self.m = m
+        self.gains = lane_gains(name, CASES[law_name])
+        self.G = self.law.gain_array(self.gains)
+        self.env = self.law.env()
+        rngs = [stream(7, "controller", i) for i in FOLLOWERS]
+        self.S0 = self.law.initial_state(self.gains, rngs)
+        self.rng = np.random.default_rng(seed)
+        self.F = 2 * m + self.law.n_published
+        E, P = len(GRAPH.senders), len(GRAPH.b)
+        self.a = np.tile(GRAPH.a, (B, 1))
+        self.b = np.tile(GRAPH.b, (B, 1))
+        self.eoff, self.poff = GRAPH.eoff.copy(), GRAPH.poff.copy()
+        self.inbox_t, self.lead_t = np.zeros((B, E)), np.zeros((B, P))
+        self.E, self.P = E, P
+
+    def step_inputs(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Random X (own [q | qd], published part 0), inbox, published part of the inbox, lead."""
+        m, r = self.m, self.rng
+        X = np.zeros((B, len(FOLLOWERS), self.F))
+        X[..., : 2 * m] = r.uniform(-1, 1, (B, len(FOLLOWERS), 2 * m))
+        inbox = np.zeros((B, self.E, self.F))
+        inbox[..., : 2 * m] = r.uniform(-1, 1, (B, self.E, 2 * m))
+        pub_in = r.uniform(-2, 2, (B, self.E, self.F - 2 * m))
+        lead = np.repeat(r.uniform(-1, 1, (1, self.P, 3 * m)), B, axis=0)
+        return X, inbox, pub_in, lead
+
+    def args(self, X, inbox, lead, S):  # the LAW arrays, env and out excluded
+        return (0.0, DT, X, inbox, self.inbox_t, self.a, self.eoff, lead, self.lead_t, self.b,
+                self.poff, self.G, S)  # fmt: skip
+
+
+def run_both(law_name: str, m: int, seed: int):
+    """Yield, per step, (inputs, kernel published/u/S, reference published/u/S)."""
+    c = Case(law_name, m, seed)
+    law, m = c.law, c.m
+    S_k, S_r = c.S0.copy(), c.S0.copy()
+    for _ in range(STEPS):
+        X, inbox, pub_in, lead = c.step_inputs()
+        Xk = X.copy()
+        pub_k_fn, ctl_k_fn = law.publish_kernel, law.control_kernel
+        if pub_k_fn is not None:
+            pub_k_fn(*c.args(Xk, inbox, lead, S_k), c.env, Xk)
+        pub_r, S_r = law.reference_publish(*c.args(X, inbox, lead, S_r))
+        Xr = X.copy()
+        Xr[..., 2 * m :] = pub_r
+        inbox1 = inbox.copy()
+        inbox1[..., 2 * m :] = pub_in
+        u_k = np.zeros((B, len(FOLLOWERS), m))
+        ctl_k_fn(*c.args(Xk, inbox1, lead, S_k), c.env, u_k)
+        u_r, S_r = law.reference_control(*c.args(Xr, inbox1, lead, S_r))
+        yield c, (X, inbox1, lead), (Xk[..., 2 * m :], u_k, S_k.copy()), (pub_r, u_r, S_r)
+
+
+def test_every_law_has_a_case() -> None:
     assert {c.split("/")[0] for c in CASES} == set(CONTROLLERS)
 
 
 @pytest.mark.parametrize("m", [2, 3])
 @pytest.mark.parametrize("law", sorted(CASES))
-def test_law_matches_its_vector_equations(law: str, m: int) -> None:
-    gains, extra = CASES[law]
-    law = law.split("/")[0]
-    cls = CONTROLLERS[law]
-    ctrl = cls("i", cls.GainsModel.model_validate(gains), m, stream(7, "controller", "i"))
-    if law == "rise":
-        ref = rise_reference(gains, m)
-    elif law == "sliding_mode":
-        ref = smc_reference(gains, m)
-    else:
-        ref = nn_reference(gains, m, ctrl.V)  # V is the controller's own seeded draw
-    for ib0, ib1 in inboxes(m, seed=m, extra=extra):
-        published = ctrl.publish(ib0)
-        want_pub, want_u = ref(ib0, ib1)
-        if extra is not None:
-            assert np.array_equal(np.asarray(published[extra]), want_pub)
-        u = ctrl.control(ib1)
-        assert u.shape == (m,)
-        if law == "nn_adaptive":
-            np.testing.assert_allclose(u, want_u, rtol=1e-12, atol=1e-12)
+def test_kernel_equals_numpy_reference(law: str, m: int) -> None:
+    robust = "robust" in law
+    peak = 0.0
+    for _, _, (pub_k, u_k, S_k), (pub_r, u_r, S_r) in run_both(law, m, seed=m):
+        assert u_k.shape == (B, len(FOLLOWERS), m)
+        assert np.array_equal(pub_k, pub_r)
+        if robust:  # the Frobenius norm: a pairwise sum in numpy
+            np.testing.assert_allclose(u_k, u_r, rtol=1e-13, atol=0)
+            np.testing.assert_allclose(S_k, S_r, rtol=1e-13, atol=1e-15)
         else:
-            assert np.array_equal(u, want_u), (u, want_u)
+            assert np.array_equal(u_k, u_r), np.abs(u_k - u_r).max()
+            assert np.array_equal(S_k, S_r)
+        peak = max(peak, float(np.abs(u_k).max()))
+    assert peak > 0
 
 
-def test_nn_weights_adapt_and_stay_read_only_v() -> None:
-    """W moves away from 0 under a nonzero error; the random first layer V is fixed."""
-    gains, _ = CASES["nn_adaptive"]
-    cls = CONTROLLERS["nn_adaptive"]
-    ctrl = cls("i", cls.GainsModel.model_validate(gains), 2, stream(7, "controller", "i"))
-    V0 = ctrl.V.copy()
-    for _, ib1 in inboxes(2, seed=5):
-        ctrl.control(ib1)
-    assert np.abs(ctrl.W).max() > 0
-    assert np.array_equal(ctrl.V, V0) and not ctrl.V.flags.writeable
+# ------------------------------------------------------------------ the equations per agent
+def agent_view(c: Case, X, inbox, lead, b: int, i: int) -> SimpleNamespace:
+    """Follower i of lane b: own q, q', published-in fields, and {neighbour: fields}."""
+    m = c.m
+    nb, a = {}, {}
+    for e in range(c.eoff[i], c.eoff[i + 1]):
+        j = FOLLOWERS[GRAPH.senders[e]]
+        nb[j] = {"q": inbox[b, e, :m], "qd": inbox[b, e, m : 2 * m], "pub": inbox[b, e, 2 * m :]}
+        a[j] = c.a[b, e]
+    ld, bl = {}, {}
+    for p in range(c.poff[i], c.poff[i + 1]):
+        ld["L"] = {"q": lead[b, p, :m], "qd": lead[b, p, m : 2 * m]}
+        bl["L"] = c.b[b, p]
+    return SimpleNamespace(q=X[b, i, :m], qd=X[b, i, m : 2 * m], neighbours=nb, a=a,
+                           leaders=ld, b=bl, dt=DT)  # fmt: skip
 
 
-LANE_GAINS = {  # three lanes per law: the swept floats differ, the rest is shared
-    "rise": [{"k": 50.0, "alpha1": 6.0, "alpha2": 10.0, "chi": 200.0},
-             {"k": 20.0, "alpha1": 1.5, "alpha2": 60.0, "chi": 0.0},
-             {"k": 51.5, "alpha1": 4.0, "alpha2": 14.3, "chi": 392.0}],
-    "sliding_mode": [{"alpha": 10.0, "beta": 12.0, "K": 100.0, "beta_s": 40.0},
-                     {"alpha": 170.0, "beta": 9.7, "K": 0.3, "beta_s": 80.0},
-                     {"alpha": 1.0, "beta": 30.0, "K": 5.0, "beta_s": 0.0}],
-    "nn_adaptive": [{"lam": 15.0, "c": 50.0, "F": 50.0, "kappa": 0.01, "hidden": 8},
-                    {"lam": 90.0, "c": 37.0, "F": 12.5, "kappa": 0.06, "hidden": 8},
-                    {"lam": 2.0, "c": 10.0, "F": 200.0, "kappa": 0.001, "hidden": 8}],
-}  # fmt: skip
+def consensus(ib, field: str) -> np.ndarray:
+    own = ib.q if field == "q" else ib.qd
+    e = np.zeros_like(own)
+    for j, a in ib.a.items():
+        e += a * (ib.neighbours[j][field] - own)
+    for leader, b in ib.b.items():
+        e += b * (ib.leaders[leader][field] - own)
+    return e
 
 
-def _stack(inboxes: list) -> object:
-    """One lane inbox from B single ones (same links, same leader)."""
-    first = inboxes[0]
-    nb = {
-        j: {f: np.stack([ib.neighbours[j][f] for ib in inboxes]) for f in first.neighbours[j]}
-        for j in first.neighbours
-    }
-    q = np.stack([ib.q for ib in inboxes])
-    qd = np.stack([ib.qd for ib in inboxes])
-    return make_inbox(first.t, first.dt, q, qd, nb, first.a, first.leaders, first.b)
+def rise_equations(g, m: int) -> Callable:
+    """(2-5), (2-6), (2-13), (2-14) as vectors."""
+    nu, e2_0 = np.zeros(m), None
+
+    def step(ib) -> tuple[np.ndarray, np.ndarray]:
+        nonlocal nu, e2_0
+        e2 = consensus(ib, "qd") + g.alpha1 * consensus(ib, "q")
+        own = g.chi * np.sign(e2)
+        if e2_0 is None:
+            e2_0 = e2
+        nb = np.zeros(m)
+        for j, a in ib.a.items():
+            nb += a * (own - ib.neighbours[j]["pub"])
+        u = (g.k + 1) * (e2 - e2_0) + nu
+        nu = nu + ib.dt * ((g.k + 1) * g.alpha2 * e2 + sum(ib.b.values()) * own + nb)
+        return own, u
+
+    return step
 
 
-@pytest.mark.parametrize("law", sorted(LANE_GAINS))
-def test_lanes_are_bit_for_bit_single_runs(law: str) -> None:
-    """B lanes with LaneGains give, row by row, exactly what B single controllers give."""
-    from mjsync.controllers.base import LaneGains
+def smc_equations(g, m: int) -> Callable:
+    """The sliding-mode reconstruction (docs/baselines.md) as vectors."""
+    v = np.zeros(m)
 
-    cls = CONTROLLERS[law]
-    assert cls.lanes
-    models = [cls.GainsModel.model_validate(g) for g in LANE_GAINS[law]]
-    singles = [cls("i", g, 2, stream(7, "controller", "i")) for g in models]
-    lanes = cls("i", LaneGains(models), 2, stream(7, "controller", "i"))
-    extra = CASES[law][1]
-    streams = [list(inboxes(2, seed=20 + b, extra=extra)) for b in range(len(models))]
-    for k in range(STEPS):
-        pairs = [s[k] for s in streams]
-        # the leader is the same in every lane
-        pairs = [
-            (
-                make_inbox(*_fields(p0, pairs[0][0].leaders)),
-                make_inbox(*_fields(p1, pairs[0][1].leaders)),
-            )
-            for p0, p1 in pairs
-        ]
-        pub = [c.publish(p0) for c, (p0, _) in zip(singles, pairs, strict=True)]
-        pub_lanes = lanes.publish(_stack([p0 for p0, _ in pairs]))
-        if extra is not None:
-            assert np.array_equal(np.asarray(pub_lanes[extra]), np.stack([p[extra] for p in pub]))
-        u = np.stack([c.control(p1) for c, (_, p1) in zip(singles, pairs, strict=True)])
-        u_lanes = lanes.control(_stack([p1 for _, p1 in pairs]))
-        assert u_lanes.shape == (len(models), 2)
-        assert np.array_equal(u_lanes, u), (law, k, u_lanes - u)
+    def step(ib) -> tuple[np.ndarray, np.ndarray]:
+        nonlocal v
+        own = v.copy()
+        mismatch = np.zeros(m)
+        for j, a in ib.a.items():
+            mismatch += a * (v - ib.neighbours[j]["pub"])
+        for leader, b in ib.b.items():
+            mismatch = mismatch + b * (v - ib.leaders[leader]["qd"])
+        s = ib.qd - (v + g.alpha * consensus(ib, "q"))
+        u = -g.K * s - g.beta_s * np.sign(s)
+        v = v - ib.dt * g.beta * np.sign(mismatch)
+        return own, u
+
+    return step
 
 
-def _fields(ib, leaders) -> tuple:
-    return (ib.t, ib.dt, ib.q, ib.qd, ib.neighbours, ib.a, leaders, ib.b)
+def nn_equations(g, m: int, V: np.ndarray) -> Callable:
+    """The NN-adaptive reconstruction (docs/baselines.md) as vectors."""
+    W = np.zeros((V.shape[1], m))
+
+    def step(ib) -> tuple[None, np.ndarray]:
+        nonlocal W
+        e, ed = consensus(ib, "q"), consensus(ib, "qd")
+        r = ed + g.lam * e
+        z = np.concatenate(([1.0], ib.q, ib.qd, e, ed)) @ V
+        ph = 1.0 / (1.0 + np.exp(-z)) if g.activation == "sigmoid" else np.tanh(z)
+        u = g.c * r + W.T @ ph + g.k_z * (np.linalg.norm(W) + g.W_B) * r
+        weight = sum(ib.a.values()) + sum(ib.b.values())
+        W = W + ib.dt * (g.F * np.outer(ph, r) * weight - g.kappa * g.F * W)
+        return None, u
+
+    return step
 
 
-def test_lane_gains_share_what_is_equal_and_refuse_differing_non_floats() -> None:
-    from mjsync.controllers.base import LaneGains, discrete_key
+@pytest.mark.parametrize("m", [2, 3])
+@pytest.mark.parametrize("law", sorted(CASES))
+def test_law_matches_its_equations_per_agent(law: str, m: int) -> None:
+    name = law.split("/")[0]
+    refs: dict[tuple[int, int], Callable] = {}
+    for c, (X, inbox1, lead), (pub_k, u_k, _), _ in run_both(law, m, seed=10 + m):
+        for b in range(B):
+            for i in range(len(FOLLOWERS)):
+                g = c.gains[b][i]
+                if (b, i) not in refs:
+                    if name == "rise":
+                        refs[b, i] = rise_equations(g, m)
+                    elif name == "sliding_mode":
+                        refs[b, i] = smc_equations(g, m)
+                    else:
+                        hmax = c.S0.shape[2] // (m + 1 + 4 * m)
+                        V = c.S0[b, i, hmax * m :].reshape(1 + 4 * m, hmax)[:, : g.hidden]
+                        refs[b, i] = nn_equations(g, m, V)
+                own, u = refs[b, i](agent_view(c, X, inbox1, lead, b, i))
+                if own is not None:
+                    assert np.array_equal(pub_k[b, i], own)
+                if name == "nn_adaptive":
+                    np.testing.assert_allclose(u_k[b, i], u, rtol=1e-12, atol=1e-12)
+                else:
+                    assert np.array_equal(u_k[b, i], u), (b, i, u_k[b, i] - u)
 
-    cls = CONTROLLERS["nn_adaptive"]
-    a, b = (cls.GainsModel.model_validate(g) for g in LANE_GAINS["nn_adaptive"][:2])
-    lg = LaneGains([a, b])
-    assert lg.hidden == 8 and lg.activation == "tanh" and lg.kappa.shape == (2, 1)
-    assert lg.F[1, 0] == 12.5 and not lg.F.flags.writeable
-    assert discrete_key(a) == discrete_key(b)
-    c = cls.GainsModel.model_validate({**LANE_GAINS["nn_adaptive"][0], "hidden": 6})
-    assert discrete_key(c) != discrete_key(a)
-    with pytest.raises(ValueError, match="hidden"):
-        LaneGains([a, c])
+
+@pytest.mark.parametrize("law", sorted(CASES))
+def test_each_lane_is_computed_as_if_alone(law: str) -> None:
+    """The kernels on B lanes give, lane by lane, what they give on that lane alone."""
+    k = CONTROLLERS[law.split("/")[0]]
+    c = Case(law, 2, seed=3)
+    S = c.S0.copy()
+    alone = [c.S0[b : b + 1].copy() for b in range(B)]
+    differ = False
+    for _ in range(3):
+        X, inbox, pub_in, lead = c.step_inputs()
+        U = np.zeros((B, len(FOLLOWERS), 2))
+        args = c.args(X, inbox, lead, S)
+        if k.publish_kernel is not None:
+            k.publish_kernel(*args, c.env, X)
+        inbox[..., 4:] = pub_in
+        k.control_kernel(*args, c.env, U)
+        for b in range(B):
+            one = [x[b : b + 1].copy() if isinstance(x, np.ndarray) and x.ndim >= 2 else x
+                   for x in c.args(X, inbox, lead, alone[b])]  # fmt: skip
+            one[-1] = alone[b]
+            u1 = np.zeros((1, len(FOLLOWERS), 2))
+            if k.publish_kernel is not None:
+                k.publish_kernel(*one, c.env, one[2])
+                assert np.array_equal(one[2][0], X[b])
+            one[3][..., 4:] = pub_in[b : b + 1]
+            k.control_kernel(*one, c.env, u1)
+            assert np.array_equal(u1[0], U[b])
+        differ |= not np.array_equal(U[0], U[2])
+    assert differ  # the lanes did differ
+
+
+def test_nn_first_layer_is_seeded_and_the_same_in_every_lane() -> None:
+    law = CONTROLLERS["nn_adaptive"](2)
+    g = CONTROLLERS["nn_adaptive"].GainsModel.model_validate(CASES["nn_adaptive"])
+    rngs = [stream(7, "controller", "i")]
+    S = law.initial_state([[g], [g]], rngs)
+    assert np.array_equal(S[0], S[1]) and np.abs(S[0]).max() > 0
+    again = law.initial_state([[g]], [stream(7, "controller", "i")])
+    assert np.array_equal(again[0], S[0])
+    other = law.initial_state([[g]], [stream(8, "controller", "i")])
+    assert not np.array_equal(other[0], S[0])

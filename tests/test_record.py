@@ -213,6 +213,83 @@ def test_transform_column_rows(small: tuple[RecordingInput, Path]) -> None:
     assert geom and all(c.is_static for c in geom)
 
 
+def _static_row(chunks: list[rr.chunk.Chunk], entity: str) -> dict[str, object]:
+    """The components of an entity's static row: name -> the row's batch as a Python list."""
+    rows = [c for c in chunks if c.entity_path == entity and c.is_static]
+    assert len(rows) == 1, f"{entity}: {len(rows)} static chunks"
+    rb = rows[0].to_record_batch()
+    return {
+        f.name: rb.column(i).to_pylist()[0]
+        for i, f in enumerate(rb.schema)
+        if not f.name.startswith("rerun.controls")
+    }
+
+
+def _rgba32(r: int, g: int, b: int, a: int = 255) -> int:
+    return (r << 24) | (g << 16) | (b << 8) | a
+
+
+def test_static_content(small: tuple[RecordingInput, Path]) -> None:
+    """Geoms, series styles and labels hold the components and values their archetypes log."""
+    rec_in, path = small
+    chunks = _chunks(path)
+    model = rec_in.model
+    gid = model.geom("a/link1_geom").id
+    cap = _static_row(chunks, "/world/agents/a/link1/link1_geom")
+    assert set(cap) == {
+        "Transform3D:translation",
+        "Transform3D:quaternion",
+        "Capsules3D:lengths",
+        "Capsules3D:radii",
+        "Capsules3D:translations",
+        "Capsules3D:colors",
+        "Capsules3D:fill_mode",
+    }
+    w, x, y, z = model.geom_quat[gid]
+    np.testing.assert_allclose(cap["Transform3D:translation"], [model.geom_pos[gid]], atol=1e-6)
+    np.testing.assert_allclose(cap["Transform3D:quaternion"], [[x, y, z, w]], atol=1e-6)
+    np.testing.assert_allclose(cap["Capsules3D:lengths"], [0.5], atol=1e-6)  # fromto 0..0.5
+    np.testing.assert_allclose(cap["Capsules3D:radii"], [0.03], atol=1e-6)
+    np.testing.assert_allclose(cap["Capsules3D:translations"], [[0, 0, -0.25]], atol=1e-6)
+    assert cap["Capsules3D:colors"] == [_rgba32(51, 128, 217)]  # rgba 0.2 0.5 0.85 1
+    assert cap["Capsules3D:fill_mode"] == [rr.components.FillMode.Solid.value]
+    tip = _static_row(chunks, "/world/agents/b/link2/tip")
+    np.testing.assert_allclose(tip["Boxes3D:half_sizes"], [[0.03, 0.03, 0.03]], atol=1e-6)
+    pedestal = _static_row(chunks, "/world/agents/a/base/pedestal")
+    np.testing.assert_allclose(pedestal["Cylinders3D:lengths"], [0.1], atol=1e-6)
+    hub = _static_row(chunks, "/world/agents/a/base/hub")
+    np.testing.assert_allclose(hub["Ellipsoids3D:half_sizes"], [[0.04] * 3], atol=1e-6)
+    # the ghost: the leader's colour, translucent
+    ghost = _static_row(chunks, "/world/leaders/L/ghost/link1/link1_geom")
+    assert ghost["Capsules3D:colors"] == [_rgba32(255, 200, 0, round(0.35 * 255))]
+    # series styles: one name and colour per entity; the second coordinate a lighter shade
+    style = _static_row(chunks, "/plots/error/b/q2")
+    assert style == {"SeriesLines:names": ["b q2"], "SeriesLines:colors": [_rgba32(232, 136, 137)]}
+    assert _static_row(chunks, "/plots/delay/a") == {"SeriesLines:names": ["delay/a"]}
+    label = _static_row(chunks, "/world/agents/b/label")
+    assert label["Points3D:labels"] == ["b"] and label["Points3D:show_labels"] == [True]
+    np.testing.assert_allclose(label["Points3D:positions"], [rec_in.agents[1].base], atol=1e-6)
+    edges = _static_row(chunks, "/world/network/edges")
+    assert len(edges["LineStrips3D:strips"]) == len(rec_in.edges)
+    (z_up,) = rr.ViewCoordinates.RIGHT_HAND_Z_UP.as_component_batches()
+    assert _static_row(chunks, "/world") == {
+        "ViewCoordinates:xyz": z_up.as_arrow_array().to_pylist()
+    }
+
+
+def test_series_values(small: tuple[RecordingInput, Path]) -> None:
+    """Scalars columns hold the input values at the input times."""
+    rec_in, path = small
+    (chunk,) = [
+        c for c in _chunks(path) if c.entity_path == "/plots/effort/b/q1" and not c.is_static
+    ]
+    rb = chunk.to_record_batch()
+    values = [v[0] for v in rb.column(rb.schema.get_field_index("Scalars:scalars")).to_pylist()]
+    np.testing.assert_allclose(values, rec_in.effort[:, 1, 0])
+    times = rb.column(rb.schema.get_field_index("sim_time")).cast("int64").to_numpy()
+    np.testing.assert_allclose(times * 1e-9, rec_in.t, atol=1e-9)
+
+
 def test_blueprint_in_file(small: tuple[RecordingInput, Path]) -> None:
     rec_in, path = small
     assert RrdReader(path).blueprints(), "no default blueprint stored in the file"
@@ -243,6 +320,22 @@ def test_without_ghosts_or_edges(tmp_path: Path) -> None:
     paths = {c.entity_path for c in _chunks(path)}
     assert {"/world/leaders/L/label", "/world/network/pins", "/plots/effort/a/q1"} <= paths
     assert not any(p.startswith("/world/leaders/L/ghost") for p in paths)
+
+
+def test_overwrites_existing_file(tmp_path: Path) -> None:
+    """An existing file is replaced; a symlink is written through, as with a plain open."""
+    rec_in = _build(["a", "b"], n_steps=60, n_frames=6)
+    path = tmp_path / "rec.rrd"
+    path.write_bytes(b"not a recording" * 10_000)
+    write_recording(path, rec_in)
+    write_recording(path, rec_in)
+    assert _rows_on(_chunks(path), "/plots/error/a/q1", "sim_time") == 60
+    target, link = tmp_path / "target.rrd", tmp_path / "link.rrd"
+    target.write_bytes(b"x")
+    link.symlink_to(target)
+    write_recording(link, rec_in)
+    assert link.is_symlink()
+    assert _rows_on(_chunks(target), "/plots/error/a/q1", "sim_time") == 60
 
 
 def test_bad_shapes_rejected(tmp_path: Path) -> None:

@@ -1,6 +1,6 @@
 """Lanes: B copies of a scenario that differ only in their gains, run side by side in lock step
-(`Runner(loaded, lanes=...)`), give each lane bit for bit the run it would have alone, also when
-other lanes diverge or are stopped early, for every control law."""
+(`Runner(loaded, lanes=...)`), give each lane bit for bit the run it would have alone (B = 1),
+also when other lanes diverge or are stopped early, for every control law."""
 
 from __future__ import annotations
 
@@ -10,13 +10,30 @@ import numpy as np
 import pytest
 
 from mjsync.controllers import CONTROLLERS
+from mjsync.loop.hooks import StopAt
 from mjsync.runner import Runner
 from mjsync.scenario import load
 from tests.conftest import SHORT
-from tests.test_laws import LANE_GAINS
 from tests.test_locality import LAWS
 
 FIELDS = ("t", "q", "qd", "u", "d", "q_leaders", "qd_leaders")
+
+LANE_GAINS = {  # three lanes per law: the swept floats differ (the NN's hidden units too)
+    "rise": [{"k": 50.0, "alpha1": 6.0, "alpha2": 10.0, "chi": 200.0},
+             {"k": 20.0, "alpha1": 1.5, "alpha2": 60.0, "chi": 0.0},
+             {"k": 51.5, "alpha1": 4.0, "alpha2": 14.3, "chi": 392.0}],
+    "sliding_mode": [{"alpha": 10.0, "beta": 12.0, "K": 100.0, "beta_s": 40.0},
+                     {"alpha": 170.0, "beta": 9.7, "K": 0.3, "beta_s": 80.0},
+                     {"alpha": 1.0, "beta": 30.0, "K": 5.0, "beta_s": 0.0}],
+    "nn_adaptive": [{"lam": 15.0, "c": 50.0, "F": 50.0, "kappa": 0.01, "hidden": 8},
+                    {"lam": 90.0, "c": 37.0, "F": 12.5, "kappa": 0.06, "hidden": 5},
+                    {"lam": 2.0, "c": 10.0, "F": 200.0, "kappa": 0.001, "hidden": 8,
+                     "activation": "sigmoid"}],
+}  # fmt: skip
+
+
+def test_every_law_has_lanes() -> None:
+    assert set(LANE_GAINS) == set(CONTROLLERS)
 
 
 def _short(law: str, variant) -> object:
@@ -36,14 +53,18 @@ def _lane(loaded, gains: dict) -> dict:
     return {i: model.model_validate({**g.model_dump(), **gains}) for i, g in loaded.gains.items()}
 
 
+def _alone(loaded, gains: dict, hooks=()):
+    return Runner(dataclasses.replace(loaded, gains=gains), hooks=hooks).run()[0]
+
+
 @pytest.mark.parametrize("law", sorted(LANE_GAINS))
 def test_each_lane_is_its_single_run(law: str, variant) -> None:
     loaded = _short(law, variant)
     lanes = [_lane(loaded, g) for g in LANE_GAINS[law]]
-    results = Runner(loaded, lanes=lanes).run_lanes()
+    results = Runner(loaded, lanes=lanes).run()
     assert len(results) == len(lanes)
     for gains, res in zip(lanes, results, strict=True):
-        alone = Runner(dataclasses.replace(loaded, gains=gains)).run(record_frames=False)
+        alone = _alone(loaded, gains)
         for f in FIELDS:
             assert np.array_equal(getattr(res, f), getattr(alone, f)), (law, f)
         assert res.steps == alone.steps and res.divergence == alone.divergence
@@ -54,13 +75,9 @@ def test_a_diverging_or_stopped_lane_leaves_the_others_alone(variant) -> None:
     loaded = _short("rise", variant)
     good, wild = LANE_GAINS["rise"][0], {**LANE_GAINS["rise"][0], "k": 400.0}
     lanes = [_lane(loaded, g) for g in (good, wild, good, good)]
-
-    def abort(t: float, U: np.ndarray) -> dict[int, str]:
-        return {2: "asked to stop"} if t >= 0.25 else {}
-
-    res = Runner(loaded, lanes=lanes).run_lanes(abort=abort)
-    alone = Runner(dataclasses.replace(loaded, gains=lanes[0])).run(record_frames=False)
-    wild_alone = Runner(dataclasses.replace(loaded, gains=lanes[1])).run(record_frames=False)
+    res = Runner(loaded, lanes=lanes, hooks=[StopAt(0.25, lanes=[2])]).run()
+    alone = _alone(loaded, lanes[0])
+    wild_alone = _alone(loaded, lanes[1])
     assert res[1].divergence is not None and res[1].divergence == wild_alone.divergence
     assert len(res[1].t) == len(wild_alone.t) < len(alone.t)
     assert np.array_equal(res[1].u, wild_alone.u)
@@ -72,10 +89,16 @@ def test_a_diverging_or_stopped_lane_leaves_the_others_alone(variant) -> None:
             assert np.array_equal(getattr(res[b], f), getattr(alone, f)), f
 
 
-def test_lanes_need_a_controller_that_serves_them(variant, monkeypatch) -> None:
-    loaded = _short("rise", variant)
-    monkeypatch.setattr(CONTROLLERS["rise"], "lanes", False)
-    with pytest.raises(ValueError, match="does not serve lanes"):
-        Runner(loaded, lanes=[loaded.gains])
-    with pytest.raises(ValueError, match="has no lanes"):
-        Runner(load(LAWS["rise"]), lanes=None).run_lanes()
+def test_stop_hook_stops_early_and_is_reported(variant) -> None:
+    loaded = load(variant(SHORT))
+    res = _alone(loaded, loaded.gains, hooks=[StopAt(0.25, why="late")])
+    assert res.aborted == "late" and res.divergence is None
+    assert abs(res.t[-1] - 0.25) < 1e-9 and len(res.t) == 251
+    assert res.steps == 251
+
+
+def test_a_runner_runs_once(variant) -> None:
+    r = Runner(load(variant(SHORT)))
+    r.run()
+    with pytest.raises(RuntimeError, match="runs once"):
+        r.run()

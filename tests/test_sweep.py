@@ -461,3 +461,15 @@ def test_tuned_scenario_reproduces_its_sweep_record(name: str) -> None:
     feasible = [r["cost"] for r in records if r["feasible"]]
     assert rec["cost"] == min(feasible)
     assert f"#{rec['id']}" in path.read_text()  # the file names the sample it comes from
+
+
+@pytest.mark.parametrize("name", sorted(set(TUNED.values())))
+def test_committed_sweep_folders_resume_with_their_sweep_files(name: str, tmp_path: Path) -> None:
+    """A committed sweep folder is accepted by `--resume` with the packaged sweep file (its
+    spec and base scenario's digest unchanged) and, being complete, runs nothing."""
+    import shutil
+
+    out = tmp_path / name
+    shutil.copytree(REPORTS / name, out)
+    outcome = run(load_sweep(scenarios_dir() / "sweeps" / f"{name}.yaml"), out, resume=True)
+    assert outcome.ran_now == 0 and len(outcome.records) == 10000

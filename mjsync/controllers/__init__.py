@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-from mjsync.controllers.base import Controller, Gains, Inbox
+from mjsync.controllers.base import Gains, Law
 from mjsync.controllers.nn_adaptive import NNAdaptive
 from mjsync.controllers.rise import Rise
 from mjsync.controllers.sliding_mode import SlidingMode
 
-CONTROLLERS: dict[str, type[Controller]] = {c.name: c for c in (Rise, NNAdaptive, SlidingMode)}
+CONTROLLERS: dict[str, type[Law]] = {c.name: c for c in (Rise, NNAdaptive, SlidingMode)}
 
-__all__ = ["CONTROLLERS", "Controller", "Gains", "Inbox"]
+__all__ = ["CONTROLLERS", "Gains", "Law"]

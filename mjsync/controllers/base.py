@@ -1,187 +1,177 @@
-"""What every decentralized controller gets and returns.
+"""What a decentralized law is: one object serving every follower of every lane.
 
-A controller object serves ONE follower. Each control step it is handed an `Inbox`: its own
-sensed state, what its neighbours sent through the channels, what its pinned leaders sent, and
-its own edge weights (configuration, not information). It never holds the world, the MjData or
-the graph.
+Each control step has two communication rounds (`mjsync.loop.kernel`):
+    round 0  every follower broadcasts [q_i | q_i'], every leader [q_L | q_L' | q_L''];
+    round 1  `publish` writes the fields the law shares (`publishes`, m values each, e.g. RISE's
+             chi_i sgn(e2_i)) into the follower's row; they travel the same channels;
+then `control` returns u (B, N, m) and advances the law's state by one control period.
 
-Each control step has two communication rounds:
-  round 0: every follower broadcasts its state {"q", "qd"}; every leader {"q", "qd", "qdd"};
-  round 1: `publish(inbox)` returns the extra fields this controller shares (declared in
-           `publishes`, e.g. RISE's chi_i sgn(e2_i)); they pass through the same channels.
-Then `control(inbox)` (inbox now also holding the round-1 fields) returns u_i and advances the
-controller's own integrators by one control period `inbox.dt`.
+A law sees its own rows and the messages on its incoming edges, never the world: its arrays
+are those of the LAW signature (`mjsync.loop.abi`): X (B, N, F) own rows, inbox (B, E, F)
+messages on the follower edges (edges of follower i: eoff[i]:eoff[i+1], senders ascending),
+lead (B, P, 3m) on the pin edges, edge weights a (B, E) and b (B, P), gains G (B, N, n_gains),
+state S (B, N, n_state). Gains chosen centrally are configuration, not information.
 
-Lanes. A gain sweep runs many copies of one scenario that differ only in their gains side by
-side, in lock step (`mjsync.runner.Runner(..., lanes=...)`): lane b is one whole, independent
-network. A controller class that declares `lanes = True` then serves its follower in every lane
-at once: the inbox's own and followers' fields have shape (B, m) (row b: lane b), the leaders'
-(m,) (a leader is the same in every lane), and each gain that differs between lanes is a (B, 1)
-array (`LaneGains`; a gain equal in every lane stays a number). Written with numpy broadcasting
-(index coordinates as `x[..., j]`), one law serves a single run (arrays (m,), number gains) and
-lanes alike, with the same floating-point operations per element, so lane b's numbers are bit
-for bit those of a single run with lane b's gains. Controllers without `lanes` are run one
-sample at a time.
+Every law exists twice: a numba kernel (what the loop runs) and a numpy reference written as
+the seed's equations on these arrays (gather, edge term, segment sum: the jraph pattern);
+tests/test_laws.py holds them equal bit for bit. Sums over a follower's edges run in edge order
+(neighbours ascending, then pins), the order of the seed's sums as the project always added them.
 """
 
 from __future__ import annotations
 
-from abc import ABC, abstractmethod
-from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
-from dataclasses import fields as dataclass_fields
+from collections.abc import Sequence
 from typing import ClassVar
 
+import numba
 import numpy as np
-from numpy.typing import ArrayLike
 from pydantic import BaseModel, ConfigDict
 
-Fields = Mapping[str, np.ndarray]
+from mjsync.loop.abi import LAW, Compiled
+
+Array = np.ndarray
 
 
 class Gains(BaseModel):
-    """Base of every controller's gain model: strict, unknown keys are errors."""
+    """Base of every law's gain model: strict, unknown keys are errors."""
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 
 
-@dataclass(frozen=True, slots=True)
-class Inbox:
-    t: float  # s, time of this control step
-    dt: float  # s, control period
-    q: np.ndarray  # own generalized coordinates (sensed)
-    qd: np.ndarray  # own generalized velocities (sensed)
-    neighbours: Mapping[str, Fields]  # j -> fields received from follower j in N_i
-    a: Mapping[str, float]  # j -> a_ij
-    leaders: Mapping[str, Fields]  # l -> fields received from pinned leader l
-    b: Mapping[str, float]  # l -> b_il
-
-
-class Controller(ABC):
-    """One follower's control law."""
+class Law:
+    """A control law (subclasses: one module per law, the seed's equation numbers)."""
 
     name: ClassVar[str]
     GainsModel: ClassVar[type[Gains]]
-    publishes: ClassVar[tuple[str, ...]] = ()
+    publishes: ClassVar[tuple[str, ...]] = ()  # published fields, m values each
     sync_to_one_leader: ClassVar[bool] = False  # needs one leader and Assumption 2.5
-    lanes: ClassVar[bool] = False  # serves lanes (see the module docstring)
+    description: ClassVar[str] = ""
+    publish_kernel: ClassVar[object | None] = None  # numba dispatchers with the LAW signature
+    control_kernel: ClassVar[object]
 
-    def __init__(
-        self, agent: str, gains: Gains | LaneGains, m: int, rng: np.random.Generator
-    ) -> None:
-        """`gains`: the follower's gain model, or with lanes their `LaneGains`. `rng`: this
-        agent's own stream of the scenario's seeded generator (`mjsync.rng`), the only
-        randomness a controller may use; with lanes it is the stream of every lane (they are
-        the same scenario), so draws made once (e.g. fixed random weights) are every lane's."""
-        self.agent = agent
-        self.gains = gains
+    def __init__(self, m: int) -> None:
         self.m = m
-        self.rng = rng
 
-    def publish(self, inbox: Inbox) -> Mapping[str, ArrayLike]:
-        """Round-1 fields for the neighbours (keys: `publishes`): arrays, or sequences of
-        floats; the network sends read-only copies (`mjsync.comms.freeze`), so a controller may
-        hand out its own state arrays, and receivers always get read-only float arrays."""
-        return {}
+    # -- configuration as arrays -------------------------------------------------------
+    def gain_row(self, g: Gains) -> list[float]:
+        """One follower's gains as the G row (default: the model's fields in order)."""
+        return [float(getattr(g, f)) for f in type(g).model_fields]
 
-    @abstractmethod
-    def control(self, inbox: Inbox) -> np.ndarray:
-        """u_i for this step; advance internal states by inbox.dt."""
+    def gain_array(self, gains: Sequence[Sequence[Gains]]) -> Array:
+        """(B, N, n_gains) from gains[b][i] (lane b, follower i)."""
+        return np.ascontiguousarray([[self.gain_row(g) for g in lane] for lane in gains], float)
 
+    def n_state(self, gains: Sequence[Sequence[Gains]]) -> int:
+        return 0
 
-# The slots' own setters: a frozen dataclass forbids setattr, not its member descriptors.
-_INBOX_FIELDS = ("t", "dt", "q", "qd", "neighbours", "a", "leaders", "b")
-if tuple(f.name for f in dataclass_fields(Inbox)) != _INBOX_FIELDS:  # pragma: no cover
-    raise AssertionError("Inbox's fields changed: update make_inbox")
-_new = object.__new__
-(_set_t, _set_dt, _set_q, _set_qd, _set_neighbours, _set_a, _set_leaders, _set_b) = (
-    Inbox.__dict__[f].__set__ for f in _INBOX_FIELDS
-)
+    def initial_state(
+        self, gains: Sequence[Sequence[Gains]], rngs: Sequence[np.random.Generator]
+    ) -> Array:
+        """(B, N, n_state) at t = 0; rngs[i] is follower i's own seeded stream (use a fresh
+        copy per lane, so that every lane draws what a single run draws)."""
+        return np.zeros((len(gains), len(gains[0]), self.n_state(gains)))
 
+    @property
+    def n_published(self) -> int:
+        return len(self.publishes) * self.m
 
-def make_inbox(
-    t: float,
-    dt: float,
-    q: np.ndarray,
-    qd: np.ndarray,
-    neighbours: Mapping[str, Fields],
-    a: Mapping[str, float],
-    leaders: Mapping[str, Fields],
-    b: Mapping[str, float],
-) -> Inbox:
-    """`Inbox(t, dt, q, qd, neighbours, a, leaders, b)`, built without the frozen dataclass's
-    per-field `object.__setattr__` (the runner builds two inboxes per agent per control step).
-    The result is an ordinary, equally frozen `Inbox`."""
-    ib = _new(Inbox)
-    _set_t(ib, t)
-    _set_dt(ib, dt)
-    _set_q(ib, q)
-    _set_qd(ib, qd)
-    _set_neighbours(ib, neighbours)
-    _set_a(ib, a)
-    _set_leaders(ib, leaders)
-    _set_b(ib, b)
-    return ib
+    def env(self) -> Array:
+        """(n,) int64: addresses of compiled helpers the kernels call (none by default)."""
+        return np.zeros(0, dtype=np.int64)
+
+    def compiled(self) -> tuple[Compiled, Compiled, bool]:
+        """(publish, control, publishes?) as the loop takes them."""
+        publish = self.publish_kernel if self.publish_kernel is not None else no_publish
+        return Compiled(publish, LAW), Compiled(self.control_kernel, LAW), bool(self.publishes)
+
+    # -- the readable form ---------------------------------------------------------------
+    def reference_publish(self, *arrays: Array) -> tuple[Array, Array]:
+        """(published (B, N, n_published), new S) from the LAW arrays (env and out
+        excluded)."""
+        X, S = arrays[2], arrays[-1]
+        return np.zeros((*X.shape[:2], 0)), S.copy()
+
+    def reference_control(self, *arrays: Array) -> tuple[Array, Array]:
+        """(u (B, N, m), new S) from the LAW arrays (env and out excluded)."""
+        raise NotImplementedError
 
 
-class LaneGains:
-    """The gains of B lanes of one controller: each field equal in every lane is that value;
-    each float field that differs is a (B, 1) array (row b: lane b), so that it broadcasts
-    against (B, m) states. Any other field that differs between lanes is an error (a sweep
-    runs such samples in separate batches). `lanes` is B, `models` the lanes' own models."""
-
-    def __init__(self, models: Sequence[Gains]) -> None:
-        if not models:
-            raise ValueError("LaneGains needs at least one lane")
-        kinds = {type(m) for m in models}
-        if len(kinds) != 1:
-            raise ValueError(f"lanes of different gain models: {sorted(k.__name__ for k in kinds)}")
-        self.models = tuple(models)
-        self.lanes = len(models)
-        first = models[0]
-        for name in type(first).model_fields:
-            values = [getattr(m, name) for m in models]
-            if all(v == values[0] for v in values):
-                setattr(self, name, values[0])
-            elif all(type(v) is float for v in values):
-                col = np.array(values, dtype=float)[:, None]
-                col.setflags(write=False)
-                setattr(self, name, col)
-            else:
-                raise ValueError(
-                    f"gain {name!r} differs between lanes but is not a float: {values[:4]}"
-                )
-
-    def __repr__(self) -> str:
-        return f"LaneGains({type(self.models[0]).__name__}, lanes={self.lanes})"
+@numba.njit(LAW, cache=True)
+def no_publish(t, dt, X, inbox, inbox_t, a, eoff, lead, lead_t, b, poff, G, S, env, out):
+    """Round 1 of a law that publishes nothing."""
 
 
-def discrete_key(gains: Gains) -> tuple[tuple[str, object], ...]:
-    """The fields of a gain model that lanes must share (all but its floats), as a sortable
-    key: samples with equal keys can run as lanes of one batch."""
-    return tuple(
-        (name, getattr(gains, name))
-        for name in type(gains).model_fields
-        if type(getattr(gains, name)) is not float
-    )
+# ------------------------------------------------------------------ numpy: gather, segment sum
+def receivers(off: Array) -> Array:
+    """Receiver of every edge from CSR offsets (N + 1,)."""
+    return np.repeat(np.arange(len(off) - 1), np.diff(off))
 
 
-def consensus_error(inbox: Inbox, field: str, own: np.ndarray) -> np.ndarray:
-    """sum_j a_ij (x_j - x_i) + sum_l b_il (x_l - x_i) of one state field: the seed's (2-5)
-    for field "q" and its time derivative for field "qd" (terms added in this order)."""
-    e = np.zeros_like(own)
-    nb, ld = inbox.neighbours, inbox.leaders
-    for j, a in inbox.a.items():
-        e += a * (nb[j][field] - own)
-    for leader, b in inbox.b.items():
-        e += b * (ld[leader][field] - own)
-    return e
+def segment_sum(values: Array, off: Array, into: Array | None = None) -> Array:
+    """(B, N, k): per receiver, its edges' values (B, E, k) added in edge order, to 0 or
+    to `into` (modified)."""
+    out = np.zeros((values.shape[0], len(off) - 1, values.shape[2])) if into is None else into
+    np.add.at(out, (slice(None), receivers(off)), values)
+    return out
 
 
-def neighbour_sum(inbox: Inbox, field: str, own: np.ndarray) -> np.ndarray:
-    """sum_j a_ij (own - y_j) of a published field y (as in the seed's (2-14))."""
-    s = np.zeros_like(own)
-    nb = inbox.neighbours
-    for j, a in inbox.a.items():
-        s += a * (own - nb[j][field])
+def consensus(
+    x: Array, x_in: Array, a: Array, eoff: Array, x_lead: Array, b: Array, poff: Array
+) -> Array:
+    """sum_j a_ij (x_j - x_i) + sum_l b_il (x_l - x_i), (B, N, k): the seed's (2-5) for x = q
+    (and its derivative for x = q'); x (B, N, k), x_in (B, E, k), x_lead (B, P, k)."""
+    e = segment_sum(a[..., None] * (x_in - x[:, receivers(eoff)]), eoff)
+    return segment_sum(b[..., None] * (x_lead - x[:, receivers(poff)]), poff, into=e)
+
+
+def neighbour_sum(own: Array, y_in: Array, a: Array, eoff: Array) -> Array:
+    """sum_j a_ij (y_i - y_j) of a published field y, (B, N, k) (as in the seed's (2-14))."""
+    return segment_sum(a[..., None] * (own[:, receivers(eoff)] - y_in), eoff)
+
+
+def weight_sum(w: Array, off: Array) -> Array:
+    """sum of a follower's edge weights, (B, N, 1)."""
+    return segment_sum(w[..., None], off)
+
+
+# ------------------------------------------------------------------ numba: the same sums
+@numba.njit(cache=True, inline="always")
+def consensus_at(bb, i, c, x, xo, inbox, a, eoff, lead, lo, b, poff):
+    """Entry c of consensus() for lane bb, follower i: own field at x[bb, i, xo + c], the
+    messages' at inbox[bb, e, xo + c] and lead[bb, p, lo + c]."""
+    own = x[bb, i, xo + c]
+    s = 0.0
+    for e in range(eoff[i], eoff[i + 1]):
+        s += a[bb, e] * (inbox[bb, e, xo + c] - own)
+    for p in range(poff[i], poff[i + 1]):
+        s += b[bb, p] * (lead[bb, p, lo + c] - own)
     return s
+
+
+@numba.njit(cache=True, inline="always")
+def neighbour_sum_at(bb, i, own, fo, inbox, a, eoff):
+    """neighbour_sum() entry for lane bb, follower i, published field index fo."""
+    s = 0.0
+    for e in range(eoff[i], eoff[i + 1]):
+        s += a[bb, e] * (own - inbox[bb, e, fo])
+    return s
+
+
+@numba.njit(cache=True, inline="always")
+def weight_sum_at(bb, i, w, off):
+    s = 0.0
+    for e in range(off[i], off[i + 1]):
+        s += w[bb, e]
+    return s
+
+
+@numba.njit(cache=True, inline="always")
+def sign(x):
+    """np.sign for a float: -1, 0 or 1 (NaN stays NaN)."""
+    if x > 0.0:
+        return 1.0
+    if x < 0.0:
+        return -1.0
+    if x == 0.0:
+        return 0.0
+    return x

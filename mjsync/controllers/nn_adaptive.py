@@ -1,7 +1,7 @@
 """Neural-network adaptive synchronization, after [1] (Chen & Lewis 2011) — a reconstruction.
 
 The seed compares its RISE law with [1] in Table 2-2. [1] is not available here; this module
-implements the reconstruction of that family written in shared/facts/baselines.md:
+implements the reconstruction of that family written in docs/baselines.md:
 
     e_i  = sum_j a_ij (q_j - q_i) + b_i (q_L - q_i)        (the seed's (2-5))
     r_i  = e_i' + lambda e_i
@@ -15,19 +15,32 @@ W_i(0) = 0, integrated with forward Euler at the control rate (u_k uses W_k). Th
 Fig. 2-2a). The robust term is added with the sign that pushes along r_i (the stabilizing
 direction of c r_i); the facts write it as an optional term whose sign they leave implicit.
 
-The inner products V^T x and W^T phi are elementwise products summed over an axis that is not
-the last (numpy adds those terms in order), not a library matrix product, so that a lane's
-numbers do not depend on how many lanes run together. Serves lanes (`controllers.base`).
+Inner products are sums in index order (the numpy reference sums over a non-last axis, which
+numpy adds in order) and the kernel calls numpy's own tanh loop (numpy's vectorised tanh differs
+from libm's in the last bits), so kernel and reference agree bit for bit; the robust term's
+Frobenius norm agrees to rounding (numpy sums it pairwise).
+
+Gains G: [lam, c, F, kappa, k_z, W_B, hidden, activation (0 tanh, 1 sigmoid)]. State S (per
+follower, h = the largest `hidden`): [W (h x m, row-major) | V (n_in x h, row-major)],
+n_in = 1 + 4m; V is drawn once per follower from its seeded stream (the same in every lane).
 """
 
 from __future__ import annotations
 
+import math
+from collections.abc import Sequence
 from typing import ClassVar, Literal
 
+import numba
 import numpy as np
 from pydantic import Field
 
-from mjsync.controllers.base import Controller, Gains, Inbox, LaneGains, consensus_error
+from mjsync.controllers.base import Gains, Law, consensus, consensus_at, weight_sum, weight_sum_at
+from mjsync.loop.abi import LAW
+from mjsync.loop.ffi import call_unary_loop, ufunc_loop
+
+ACTIVATIONS = ("tanh", "sigmoid")
+TANH, TANH_DATA = 0, 1  # env: numpy's own float64 tanh loop (ffi.ufunc_loop)
 
 
 class NNGains(Gains):
@@ -42,50 +55,134 @@ class NNGains(Gains):
     v_scale: float = Field(1.0, gt=0, description="first-layer weights ~ U(-v, v) / sqrt(n_in)")
 
 
-class NNAdaptive(Controller):
+@numba.njit(LAW, cache=True)
+def nn_control(t, dt, X, inbox, inbox_t, a, eoff, lead, lead_t, b, poff, G, S, env, out):
+    """u_i into out, one Euler step of W_i."""
+    m = lead.shape[2] // 3
+    n_in = 1 + 4 * m
+    hmax = (S.shape[2]) // (m + n_in)
+    x = np.empty(n_in)
+    r = np.empty(m)
+    z = np.empty(hmax)
+    ph = np.empty(hmax)
+    for bb in range(X.shape[0]):
+        for i in range(X.shape[1]):
+            lam, c_gain, F, kappa = G[bb, i, 0], G[bb, i, 1], G[bb, i, 2], G[bb, i, 3]
+            k_z, W_B, hidden, sigmoid = G[bb, i, 4], G[bb, i, 5], int(G[bb, i, 6]), G[bb, i, 7]
+            x[0] = 1.0
+            for c in range(m):
+                e = consensus_at(bb, i, c, X, 0, inbox, a, eoff, lead, 0, b, poff)
+                ed = consensus_at(bb, i, c, X, m, inbox, a, eoff, lead, m, b, poff)
+                r[c] = ed + lam * e
+                x[1 + c], x[1 + m + c] = X[bb, i, c], X[bb, i, m + c]
+                x[1 + 2 * m + c], x[1 + 3 * m + c] = e, ed
+            W0, V0 = 0, hmax * m
+            for h in range(hidden):
+                zh = x[0] * S[bb, i, V0 + h]
+                for k in range(1, n_in):
+                    zh += x[k] * S[bb, i, V0 + k * hmax + h]
+                z[h] = 0.5 * zh if sigmoid != 0.0 else zh
+            call_unary_loop(env[TANH], env[TANH_DATA], z.ctypes.data, ph.ctypes.data, hidden)
+            if sigmoid != 0.0:
+                for h in range(hidden):
+                    ph[h] = 0.5 + 0.5 * ph[h]
+            norm = 0.0
+            if k_z > 0.0:
+                for h in range(hidden):
+                    for c in range(m):
+                        w = S[bb, i, W0 + h * m + c]
+                        norm += w * w
+                norm = math.sqrt(norm)
+            weight = weight_sum_at(bb, i, a, eoff) + weight_sum_at(bb, i, b, poff)
+            for c in range(m):
+                wph = S[bb, i, W0 + c] * ph[0]
+                for h in range(1, hidden):
+                    wph += S[bb, i, W0 + h * m + c] * ph[h]
+                u = c_gain * r[c] + wph
+                if k_z > 0.0:
+                    u = u + k_z * (norm + W_B) * r[c]
+                out[bb, i, c] = u
+            for h in range(hidden):
+                for c in range(m):
+                    w = S[bb, i, W0 + h * m + c]
+                    w_dot = F * (ph[h] * r[c]) * weight - kappa * F * w
+                    S[bb, i, W0 + h * m + c] = w + dt * w_dot
+
+
+class NNAdaptive(Law):
     name: ClassVar[str] = "nn_adaptive"
     GainsModel: ClassVar[type[Gains]] = NNGains
     sync_to_one_leader: ClassVar[bool] = True
-    lanes: ClassVar[bool] = True
+    description: ClassVar[str] = "neural-network adaptive after [1] (reconstruction)"
+    control_kernel: ClassVar[object] = staticmethod(nn_control)
 
-    def __init__(
-        self, agent: str, gains: Gains | LaneGains, m: int, rng: np.random.Generator
-    ) -> None:
-        super().__init__(agent, gains, m, rng)
-        g = self.gains
-        n_in = 1 + 4 * m  # V: drawn once from this agent's seeded stream
-        self.V = rng.uniform(-g.v_scale, g.v_scale, (n_in, g.hidden)) / np.sqrt(n_in)
-        self.V.setflags(write=False)
-        self.W: np.ndarray | None = None  # output weights, (..., hidden, m); 0 at the start
+    def env(self) -> np.ndarray:
+        return np.array(ufunc_loop(np.tanh), dtype=np.int64)
 
-    def phi(self, x: np.ndarray) -> np.ndarray:
-        """act(V^T x), (..., hidden), of the inputs x = [1, q, q', e, e'], (..., n_in)."""
-        z = (x[..., :, None] * self.V).sum(axis=-2)
-        if self.gains.activation == "tanh":
-            return np.tanh(z)
-        return 0.5 + 0.5 * np.tanh(0.5 * z)  # the logistic function, without overflow
+    @property
+    def n_in(self) -> int:
+        return 1 + 4 * self.m
 
-    def control(self, inbox: Inbox) -> np.ndarray:
-        g = self.gains
-        q, qd = inbox.q, inbox.qd
-        e = consensus_error(inbox, "q", q)
-        ed = consensus_error(inbox, "qd", qd)
-        r = ed + g.lam * e
-        one = np.ones((*q.shape[:-1], 1))
-        ph = self.phi(np.concatenate((one, q, qd, e, ed), axis=-1))
-        W = self.W if self.W is not None else np.zeros((*q.shape[:-1], g.hidden, q.shape[-1]))
-        u = g.c * r + (W * ph[..., :, None]).sum(axis=-2)  # c r + W^T phi
-        if g.k_z > 0:
-            norm = np.sqrt((W * W).sum(axis=(-2, -1)))[..., None]
-            u = u + g.k_z * (norm + g.W_B) * r
-        # W' = F phi r^T (d_i + b_i) - kappa F W, one forward-Euler step
-        weight = sum(inbox.a.values()) + sum(inbox.b.values())
-        F = _col(g.F)
-        W_dot = F * (ph[..., :, None] * r[..., None, :]) * weight - _col(g.kappa) * F * W
-        self.W = W + inbox.dt * W_dot
-        return u
+    def gain_row(self, g: Gains) -> list[float]:
+        assert isinstance(g, NNGains)
+        return [g.lam, g.c, g.F, g.kappa, g.k_z, g.W_B, float(g.hidden),
+                float(ACTIVATIONS.index(g.activation))]  # fmt: skip
+
+    @staticmethod
+    def _hmax(gains: Sequence[Sequence[Gains]]) -> int:
+        return max(g.hidden for lane in gains for g in lane)  # type: ignore[attr-defined]
+
+    def n_state(self, gains: Sequence[Sequence[Gains]]) -> int:
+        return self._hmax(gains) * (self.m + self.n_in)
+
+    def first_layer(self, g: NNGains, rng: np.random.Generator) -> np.ndarray:
+        """V (n_in, hidden) ~ U(-v_scale, v_scale) / sqrt(n_in), from the follower's stream."""
+        return rng.uniform(-g.v_scale, g.v_scale, (self.n_in, g.hidden)) / np.sqrt(self.n_in)
+
+    def initial_state(self, gains, rngs):
+        hmax = self._hmax(gains)
+        S = np.zeros((len(gains), len(gains[0]), self.n_state(gains)))
+        for bb, lane in enumerate(gains):
+            for i, g in enumerate(lane):
+                V = np.zeros((self.n_in, hmax))
+                V[:, : g.hidden] = self.first_layer(g, _fresh(rngs[i]))
+                S[bb, i, hmax * self.m :] = V.reshape(-1)
+        return S
+
+    def _split(self, S: np.ndarray, hmax: int) -> tuple[np.ndarray, np.ndarray]:
+        B, N = S.shape[:2]
+        W = S[..., : hmax * self.m].reshape(B, N, hmax, self.m)
+        V = S[..., hmax * self.m :].reshape(B, N, self.n_in, hmax)
+        return W, V
+
+    def reference_control(self, t, dt, X, inbox, inbox_t, a, eoff, lead, lead_t, b, poff, G, S):
+        m = self.m
+        hmax = S.shape[2] // (m + self.n_in)
+        q, qd = X[..., :m], X[..., m : 2 * m]
+        e = consensus(q, inbox[..., :m], a, eoff, lead[..., :m], b, poff)
+        ed = consensus(qd, inbox[..., m : 2 * m], a, eoff, lead[..., m : 2 * m], b, poff)
+        lam, c, F, kappa, k_z, W_B = (G[..., j : j + 1] for j in range(6))
+        r = ed + lam * e
+        x = np.concatenate((np.ones((*q.shape[:-1], 1)), q, qd, e, ed), axis=-1)
+        W, V = self._split(S.copy(), hmax)
+        z = (x[..., :, None] * V).sum(axis=-2)  # V^T x, (B, N, hmax)
+        sigmoid = G[..., 7:8] != 0.0
+        ph = np.where(sigmoid, 0.5 + 0.5 * np.tanh(0.5 * z), np.tanh(z))
+        ph = np.where(np.arange(hmax) < G[..., 6:7], ph, 0.0)  # units beyond `hidden` are off
+        u = c * r + (W * ph[..., :, None]).sum(axis=-2)  # c r + W^T phi
+        norm = np.sqrt((W * W).sum(axis=(-2, -1)))[..., None]
+        u = np.where(k_z > 0.0, u + k_z * (norm + W_B) * r, u)
+        weight = weight_sum(a, eoff) + weight_sum(b, poff)  # d_i + b_i
+        Fc, kc = F[..., None], kappa[..., None]
+        W_dot = Fc * (ph[..., :, None] * r[..., None, :]) * weight[..., None] - kc * Fc * W
+        W_new = W + dt * W_dot  # W' = F phi r^T (d_i + b_i) - kappa F W, one Euler step
+        S = S.copy()
+        S[..., : hmax * m] = W_new.reshape(S.shape[0], S.shape[1], -1)
+        return u, S
 
 
-def _col(gain: float | np.ndarray) -> float | np.ndarray:
-    """A lane gain (B, 1) as (B, 1, 1), to broadcast against (B, hidden, m); a number as is."""
-    return gain[..., None] if isinstance(gain, np.ndarray) else gain
+def _fresh(rng: np.random.Generator) -> np.random.Generator:
+    """A generator in the state `rng` is in now (so that every lane draws the same numbers)."""
+    g = np.random.Generator(type(rng.bit_generator)())
+    g.bit_generator.state = rng.bit_generator.state
+    return g

@@ -7,27 +7,34 @@
             + sum_j a_ij (chi_i sgn(e2_i) - chi_j sgn(e2_j)),   nu_i(0) = 0         (2-14)
 
 e1' uses the sensed and communicated velocities. Each agent publishes chi_i sgn(e2_i) in round 1
-(field "chi_sgn_e2"), so the neighbour term uses chi_j sgn(e2_j) as received. nu is integrated
-with forward Euler at the control rate: u at step k uses nu_k, then nu_{k+1} = nu_k + dt nu'_k.
+("chi_sgn_e2"), so the neighbour term uses chi_j sgn(e2_j) as received. nu is integrated with
+forward Euler at the control rate: u at step k uses nu_k, then nu_{k+1} = nu_k + dt nu'_k.
 With several pinned leaders b_i is the sum of the pin weights (the seed has one leader).
-Serves lanes (`controllers.base`).
+
+Gains G: [k, alpha1, alpha2, chi]. State S: [nu (m) | e2(0) (m) | e2 (m) | started].
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import ClassVar
 
+import numba
 import numpy as np
 from pydantic import Field
 
 from mjsync.controllers.base import (
-    Controller,
     Gains,
-    Inbox,
-    LaneGains,
-    consensus_error,
+    Law,
+    consensus,
+    consensus_at,
     neighbour_sum,
+    neighbour_sum_at,
+    sign,
+    weight_sum,
+    weight_sum_at,
 )
+from mjsync.loop.abi import LAW
 
 
 class RiseGains(Gains):
@@ -37,39 +44,75 @@ class RiseGains(Gains):
     chi: float = Field(ge=0, description="chi_i of (2-14); (2-29) bounds it below")
 
 
-class Rise(Controller):
+@numba.njit(LAW, cache=True)
+def rise_publish(t, dt, X, inbox, inbox_t, a, eoff, lead, lead_t, b, poff, G, S, env, out):
+    """e2 (2-6) into S, chi sgn(e2) into the published fields of out (= X)."""
+    m = lead.shape[2] // 3
+    for bb in range(X.shape[0]):
+        for i in range(X.shape[1]):
+            alpha1, chi = G[bb, i, 1], G[bb, i, 3]
+            for c in range(m):
+                e1 = consensus_at(bb, i, c, X, 0, inbox, a, eoff, lead, 0, b, poff)
+                e1d = consensus_at(bb, i, c, X, m, inbox, a, eoff, lead, m, b, poff)
+                e2 = e1d + alpha1 * e1
+                S[bb, i, 2 * m + c] = e2
+                out[bb, i, 2 * m + c] = chi * sign(e2)
+
+
+@numba.njit(LAW, cache=True)
+def rise_control(t, dt, X, inbox, inbox_t, a, eoff, lead, lead_t, b, poff, G, S, env, out):
+    """u (2-13) into out, one Euler step of nu (2-14)."""
+    m = lead.shape[2] // 3
+    for bb in range(X.shape[0]):
+        for i in range(X.shape[1]):
+            kp1 = G[bb, i, 0] + 1.0
+            kp1_alpha2 = kp1 * G[bb, i, 2]
+            if S[bb, i, 3 * m] == 0.0:
+                for c in range(m):
+                    S[bb, i, m + c] = S[bb, i, 2 * m + c]
+                S[bb, i, 3 * m] = 1.0
+            b_i = weight_sum_at(bb, i, b, poff)
+            for c in range(m):
+                nu, e2, e2_0 = S[bb, i, c], S[bb, i, 2 * m + c], S[bb, i, m + c]
+                own = X[bb, i, 2 * m + c]
+                nb = neighbour_sum_at(bb, i, own, 2 * m + c, inbox, a, eoff)
+                out[bb, i, c] = kp1 * (e2 - e2_0) + nu
+                S[bb, i, c] = nu + dt * (kp1_alpha2 * e2 + b_i * own + nb)
+
+
+class Rise(Law):
     name: ClassVar[str] = "rise"
     GainsModel: ClassVar[type[Gains]] = RiseGains
     publishes: ClassVar[tuple[str, ...]] = ("chi_sgn_e2",)
     sync_to_one_leader: ClassVar[bool] = True  # Assumption 2.5, one leader
-    lanes: ClassVar[bool] = True
+    description: ClassVar[str] = "decentralized RISE synchronization, (2-13), (2-14)"
+    publish_kernel: ClassVar[object] = staticmethod(rise_publish)
+    control_kernel: ClassVar[object] = staticmethod(rise_control)
 
-    def __init__(
-        self, agent: str, gains: Gains | LaneGains, m: int, rng: np.random.Generator
-    ) -> None:
-        super().__init__(agent, gains, m, rng)
-        g = self.gains
-        self._kp1 = g.k + 1
-        self._kp1_alpha2 = (g.k + 1) * g.alpha2
-        self.nu: np.ndarray | None = None  # the integral state of (2-14), 0 at the start
-        self.e2 = self.e2_0 = self._own = None
+    def n_state(self, gains: Sequence[Sequence[Gains]]) -> int:
+        return 3 * self.m + 1
 
-    def publish(self, inbox: Inbox) -> dict[str, np.ndarray]:
-        g = self.gains
-        e1 = consensus_error(inbox, "q", inbox.q)
-        e1d = consensus_error(inbox, "qd", inbox.qd)
-        self.e2 = e2 = e1d + g.alpha1 * e1  # (2-6)
-        self._own = own = g.chi * np.sign(e2)
-        return {"chi_sgn_e2": own}  # the network sends a read-only copy
+    def reference_publish(self, t, dt, X, inbox, inbox_t, a, eoff, lead, lead_t, b, poff, G, S):
+        m = self.m
+        q, qd = slice(0, m), slice(m, 2 * m)
+        e1 = consensus(X[..., q], inbox[..., q], a, eoff, lead[..., q], b, poff)  # (2-5)
+        e1d = consensus(X[..., qd], inbox[..., qd], a, eoff, lead[..., qd], b, poff)
+        e2 = e1d + G[..., 1:2] * e1  # (2-6)
+        S = S.copy()
+        S[..., 2 * m : 3 * m] = e2
+        return G[..., 3:4] * np.sign(e2), S
 
-    def control(self, inbox: Inbox) -> np.ndarray:
-        e2, own = self.e2, self._own
-        assert e2 is not None and own is not None, "publish() comes first in every step"
-        if self.e2_0 is None:
-            self.e2_0 = e2
-        nu = self.nu if self.nu is not None else np.zeros_like(e2)
-        b = sum(inbox.b.values())
-        nb = neighbour_sum(inbox, "chi_sgn_e2", own)
-        u = self._kp1 * (e2 - self.e2_0) + nu  # (2-13)
-        self.nu = nu + inbox.dt * (self._kp1_alpha2 * e2 + b * own + nb)  # (2-14), Euler
-        return u
+    def reference_control(self, t, dt, X, inbox, inbox_t, a, eoff, lead, lead_t, b, poff, G, S):
+        m = self.m
+        S = S.copy()
+        nu, e2_0, e2 = S[..., :m], S[..., m : 2 * m], S[..., 2 * m : 3 * m]
+        first = S[..., 3 * m] == 0.0
+        e2_0[first] = e2[first]
+        S[..., 3 * m] = 1.0
+        kp1 = G[..., 0:1] + 1.0
+        own = X[..., 2 * m : 3 * m]  # chi_i sgn(e2_i)
+        nb = neighbour_sum(own, inbox[..., 2 * m : 3 * m], a, eoff)
+        u = kp1 * (e2 - e2_0) + nu  # (2-13)
+        nu_dot = kp1 * G[..., 2:3] * e2 + weight_sum(b, poff) * own + nb  # (2-14)
+        S[..., :m] = nu + dt * nu_dot
+        return u, S

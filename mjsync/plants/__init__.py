@@ -1,8 +1,9 @@
-"""Plant kinds: one module per kind, each building the MJCF of one agent.
+"""Plant kinds: one module per kind, each naming the MJCF file of one agent.
 
 A plant declares its generalized coordinates (the seed's q), the MuJoCo joint and actuator that
-realize each coordinate, a strict parameter model, and how to build one agent's `MjSpec` from
-its parameters. The world composes many agents into one model (see `mjsync.world`).
+realize each coordinate, a strict parameter model, its MJCF file in models/, and how to write
+one agent's parameters into its elements (`configure`). The world composes many agents into
+one model from that file (see `mjsync.world`).
 """
 
 from __future__ import annotations

@@ -2,12 +2,25 @@
 
 from __future__ import annotations
 
+import functools
 from abc import ABC, abstractmethod
-from typing import ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar, Protocol
 
 import mujoco
 import numpy as np
 from pydantic import BaseModel, ConfigDict
+
+from mjsync.paths import model_path
+
+if TYPE_CHECKING:
+    from mjsync.loop.hooks import Hook
+    from mjsync.world import AgentSlot, World
+
+
+@functools.cache
+def _parsed(path: str) -> mujoco.MjSpec:
+    """An MJCF file as a spec; never edited (`Plant.spec` copies it)."""
+    return mujoco.MjSpec.from_file(path)
 
 
 class PlantParams(BaseModel):
@@ -16,11 +29,26 @@ class PlantParams(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
 
+class AgentElements(Protocol):
+    """One agent's MjSpec elements by their unprefixed names (an `MjSpec` is one)."""
+
+    def body(self, name: str) -> Any: ...
+    def geom(self, name: str) -> Any: ...
+    def joint(self, name: str) -> Any: ...
+    def site(self, name: str) -> Any: ...
+    def actuator(self, name: str) -> Any: ...
+
+
 class Plant(ABC):
     """One kind of agent.
 
     Coordinates: `coords[k]` is realized by the MuJoCo joint `joints[k]` and driven by the
     actuator `actuators[k]` (gear 1, so ctrl is the generalized force of that coordinate).
+    `read` and `actuate` say what the loop does with an agent (the compiled loop applies the
+    same maps: qpos / qvel at the coordinates' addresses, ctrl at their actuators); `hooks`
+    add plant-side generalized forces before every physics step (e.g. hydrodynamics).
+    One agent is the MJCF file `model_file` (in models/, names unprefixed) with `configure`
+    writing its parameters; the world composes many from the same file (`mjsync.world`).
     """
 
     kind: ClassVar[str]
@@ -28,6 +56,7 @@ class Plant(ABC):
     joints: ClassVar[tuple[str, ...]]
     actuators: ClassVar[tuple[str, ...]]
     Params: ClassVar[type[PlantParams]]
+    model_file: ClassVar[str]  # one agent's MJCF in models/
     spacing: ClassVar[float] = 2.0  # metres between agents' bases when laid out in a row
 
     @property
@@ -35,8 +64,15 @@ class Plant(ABC):
         return len(self.coords)
 
     @abstractmethod
+    def configure(self, agent: AgentElements, params: PlantParams) -> None:
+        """Write `params` into one agent's elements (masses, inertias, damping, ...)."""
+
     def spec(self, params: PlantParams) -> mujoco.MjSpec:
-        """One agent's model, names unprefixed."""
+        """One agent's model, names unprefixed: a copy of `model_file` parsed once (a parse
+        takes 0.2 ms, a copy 8 us), configured."""
+        s = _parsed(str(model_path(self.model_file))).copy()
+        self.configure(s, params)
+        return s
 
     def ghost_spec(self) -> mujoco.MjSpec:
         """A kinematic copy drawn for a leader's reference (parameters do not matter)."""
@@ -47,6 +83,18 @@ class Plant(ABC):
 
     def parse_params(self, raw: dict) -> PlantParams:
         return self.Params.model_validate(raw)
+
+    def read(self, data: mujoco.MjData, slot: AgentSlot) -> tuple[np.ndarray, np.ndarray]:
+        """(q, q') (m,) each of one agent."""
+        return data.qpos[slot.qadr].copy(), data.qvel[slot.dadr].copy()
+
+    def actuate(self, data: mujoco.MjData, slot: AgentSlot, u: np.ndarray) -> None:
+        """Apply u (m,), the generalized forces of the agent's coordinates."""
+        data.ctrl[slot.act] = u
+
+    def hooks(self, world: World) -> list[Hook]:
+        """Plant-side forces applied before every physics step; none for a rigid arm."""
+        return []
 
     def initial_qpos(self, q0: np.ndarray) -> np.ndarray:
         """qpos entries of this agent's joints for generalized coordinates q0."""

@@ -32,12 +32,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import ClassVar
 
-import mujoco
 import numpy as np
 from pydantic import Field
 
-from mjsync.paths import model_path
-from mjsync.plants.base import Plant, PlantParams
+from mjsync.plants.base import AgentElements, Plant, PlantParams
 
 L1 = 0.5  # m, link-1 length (a modelling choice; the seed gives only p1..p3)
 LC2_FRACTION = 0.8  # lc2 as a fraction of its upper bound p2 l1 / p3
@@ -102,23 +100,23 @@ class TwoLinkArm(Plant):
     joints: ClassVar[tuple[str, ...]] = ("q1", "q2")
     actuators: ClassVar[tuple[str, ...]] = ("u1", "u2")
     Params: ClassVar[type[PlantParams]] = ArmParams
+    model_file: ClassVar[str] = "two_link_arm.xml"
     spacing: ClassVar[float] = 3.0
 
     def default_params(self) -> ArmParams:
         return ArmParams(p1=3.7, p2=0.22, p3=0.19, fd1=5.3, fd2=1.1)
 
-    def spec(self, params: PlantParams) -> mujoco.MjSpec:
+    def configure(self, agent: AgentElements, params: PlantParams) -> None:
+        """Inertials of `inertials(params)` and joint damping (fd1, fd2) into one arm."""
         assert isinstance(params, ArmParams)
         ine = inertials(params)
-        s = mujoco.MjSpec.from_file(str(model_path("two_link_arm.xml")))
-        link1, link2 = s.body("link1"), s.body("link2")
+        link1, link2 = agent.body("link1"), agent.body("link2")
         link1.mass, link1.ipos, link1.inertia = ine.m1, [ine.lc1, 0, 0], [ine.I1] * 3
         link2.mass, link2.ipos, link2.inertia = ine.m2, [ine.lc2, 0, 0], [ine.I2] * 3
         link1.explicitinertial = link2.explicitinertial = True
         link2.pos = [L1, 0, 0]
-        s.geom("link1_geom").fromto = [0, 0, 0, L1, 0, 0]
-        s.geom("link2_geom").fromto = [0, 0, 0, 2 * ine.lc2, 0, 0]
-        s.site("tip").pos = [2 * ine.lc2, 0, 0]
-        s.joint("q1").damping = [params.fd1] + [0.0] * 2
-        s.joint("q2").damping = [params.fd2] + [0.0] * 2
-        return s
+        agent.geom("link1_geom").fromto = [0, 0, 0, L1, 0, 0]
+        agent.geom("link2_geom").fromto = [0, 0, 0, 2 * ine.lc2, 0, 0]
+        agent.site("tip").pos = [2 * ine.lc2, 0, 0]
+        agent.joint("q1").damping = [params.fd1] + [0.0] * 2
+        agent.joint("q2").damping = [params.fd2] + [0.0] * 2

@@ -14,11 +14,10 @@ Status of a sample:
     error       an exception (its text is the reason); metrics null
 
 A worker process builds one `Context` per base scenario (by digest) and reuses it for every
-sample it evaluates. Samples come in batches (`evaluate_batch`): when the controller serves
-lanes (`controllers.base`), the samples of a batch that share their non-float gains run as the
-lanes of one `Runner` (`mjsync.runner`), which gives each exactly the numbers of its own run;
-a batch's time is shared out evenly among its samples (`wall_s`, `cpu_s`). Should a lane run
-fail as a whole, its samples are evaluated again one by one.
+sample it evaluates. Samples come in batches (`evaluate_batch`): they run as the lanes of one
+`Runner` (`mjsync.runner`), which gives each exactly the numbers of its own run; a batch's time
+is shared out evenly among its samples (`wall_s`, `cpu_s`). Should a batch fail as a whole, its
+samples are evaluated again one by one.
 """
 
 from __future__ import annotations
@@ -28,17 +27,14 @@ import os
 import signal
 import threading
 import time
-from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
-
 from mjsync import metrics as met
 from mjsync.controllers import CONTROLLERS, Gains
-from mjsync.controllers.base import discrete_key
+from mjsync.loop.hooks import EffortBound
 from mjsync.outputs import json_safe
-from mjsync.runner import Abort, LaneAbort, Result, Runner
+from mjsync.runner import Result, Runner
 from mjsync.scenario import CheckSpec, Loaded, parse, resolve
 
 STATUSES = ("ok", "infeasible", "diverged", "error")
@@ -62,72 +58,17 @@ def _fmt(v: float | list[float]) -> str:
     return f"{v:.4g}"
 
 
-def make_abort(
+def effort_hooks(
     constraints: tuple[CheckSpec, ...], windows: dict[str, tuple[float, float]], coords: list[str]
-) -> LaneAbort | None:
-    """An abort hook (for lanes: U is (lanes, agents, m)) for the upper bounds on effort
-    metrics; None if there are none.
-
-    It names a lane at a control step inside the metric's window (`metrics.window_mask`) whose
-    u makes the metric exceed its bound, which is exactly when that lane's full run's metric
-    would fail."""
-    eps = met.WINDOW_EPS  # the closed-window tolerance of metrics.window_mask
-    tests: list[tuple[float, float, Callable[[np.ndarray], dict[int, str]]]] = []
-    m = len(coords)
-    for c in constraints:
-        if c.max is None:
-            continue
-        if c.metric == "max_abs_u":
-            bound = np.array(c.max if isinstance(c.max, list) else [c.max] * m, dtype=float)
-
-            def test(U: np.ndarray, bound: np.ndarray = bound) -> dict[int, str]:
-                over = np.abs(U) > bound  # (lanes, agents, m); NaN is not over (divergence is)
-                if not over.any():
-                    return {}
-                out = {}
-                for lane in np.flatnonzero(over.any(axis=(1, 2))):
-                    j = int(np.flatnonzero(over[lane].any(axis=0))[0])
-                    peak = float(np.abs(U[lane, :, j]).max())
-                    out[int(lane)] = f"max_abs_u[{coords[j]}] = {peak:.4g} > {bound[j]:g}"
-                return out
-
-        elif c.metric == "max_u_norm":
-            b = float(c.max)  # type: ignore[arg-type]
-
-            def test(U: np.ndarray, b: float = b) -> dict[int, str]:
-                peak = np.linalg.norm(U, axis=-1).max(axis=-1)  # as metrics.max_u_norm
-                return {
-                    int(lane): f"max_u_norm = {float(peak[lane]):.4g} > {b:g}"
-                    for lane in np.flatnonzero(peak > b)
-                }
-
-        else:
-            continue
-        w = windows[c.metric]
-        tests.append((w[0] - eps, w[1] + eps, test))
-    if not tests:
-        return None
-
-    def abort(t: float, U: np.ndarray) -> dict[int, str]:
-        out: dict[int, str] = {}
-        for lo, hi, test in tests:
-            if lo <= t <= hi:
-                for lane, why in test(U).items():
-                    out.setdefault(lane, f"{why} at t = {t:.4g} s")
-        return out
-
-    return abort
-
-
-def single(abort: LaneAbort | None) -> Abort | None:
-    """A lane abort hook as the hook of a single run (U (agents, m))."""
-    if abort is None:
-        return None
-
-    def one(t: float, U: np.ndarray) -> str | None:
-        return abort(t, U[None]).get(0)
-
-    return one
+) -> list[EffortBound]:
+    """One `EffortBound` hook per upper bound on an effort metric (`max_abs_u`, `max_u_norm`):
+    it stops a sample at the first control step inside the metric's window whose u makes the
+    metric exceed its bound, which is exactly when that sample's full run would fail."""
+    return [
+        EffortBound(c.metric, c.max, windows[c.metric], coords)  # type: ignore[arg-type]
+        for c in constraints
+        if c.max is not None and c.metric in ("max_abs_u", "max_u_norm")
+    ]
 
 
 class Context:
@@ -142,8 +83,9 @@ class Context:
         ctl = self.base.spec.controller
         self.model: type[Gains] = CONTROLLERS[ctl.type].GainsModel
         self.raw_gains = {i: {**ctl.gains, **ctl.per_agent.get(i, {})} for i in self.base.followers}
-        self.abort = make_abort(config.constraints, self.base.windows, list(self.base.plant.coords))
-        self.lanes = CONTROLLERS[ctl.type].lanes
+        self.hooks = effort_hooks(
+            config.constraints, self.base.windows, list(self.base.plant.coords)
+        )
 
     def with_gains(self, gains: dict[str, float]) -> Loaded:
         """The base scenario with `gains` replacing the swept gains of every follower."""
@@ -156,7 +98,7 @@ class Context:
         rec = error_record(sid, gains, None)
         try:
             loaded = self.with_gains(gains)
-            result = Runner(loaded).run(record_frames=False, abort=single(self.abort))
+            result = Runner(loaded, hooks=self.hooks).run()[0]
             self._fill(rec, result, loaded)
         except Exception as e:  # one bad sample must not kill the sweep
             _fail(rec, e)
@@ -167,37 +109,37 @@ class Context:
     def evaluate_batch(self, tasks: list[tuple[int, dict[str, float]]]) -> list[dict[str, Any]]:
         """Run the samples `tasks` ((id, gains) each), as lanes where the controller serves
         them; never raises. Records in the order of `tasks`."""
-        if not self.lanes or len(tasks) == 1:
+        if len(tasks) == 1:
             return [self.evaluate(sid, gains) for sid, gains in tasks]
         out: dict[int, dict[str, Any]] = {}
-        groups: dict[tuple, list[tuple[int, dict[str, float], Loaded]]] = {}
+        members: list[tuple[int, dict[str, float], Loaded]] = []
         for sid, gains in tasks:
             try:
-                loaded = self.with_gains(gains)
+                members.append((sid, gains, self.with_gains(gains)))
             except Exception:  # invalid gains: the single evaluation records why
                 out[sid] = self.evaluate(sid, gains)
-                continue
-            key = tuple(discrete_key(g) for g in loaded.gains.values())
-            groups.setdefault(key, []).append((sid, gains, loaded))
-        for members in groups.values():
+        if members:
             t0, c0 = time.perf_counter(), time.process_time()
             try:
-                runner = Runner(self.base, lanes=[ld.gains for _, _, ld in members])
-                results = runner.run_lanes(abort=self.abort)
-            except Exception:  # the lanes failed as a whole: one by one, each says why
+                runner = Runner(
+                    self.base, lanes=[ld.gains for _, _, ld in members], hooks=self.hooks
+                )
+                results: list[Result] | None = runner.run()
+            except Exception:  # the batch failed as a whole: one by one, each says why
+                results = None
                 for sid, gains, _ in members:
                     out[sid] = self.evaluate(sid, gains)
-                continue
-            wall = (time.perf_counter() - t0) / len(members)
-            cpu = (time.process_time() - c0) / len(members)
-            for (sid, gains, loaded), result in zip(members, results, strict=True):
-                rec = error_record(sid, gains, None)
-                try:
-                    self._fill(rec, result, loaded)
-                except Exception as e:
-                    _fail(rec, e)
-                rec["wall_s"], rec["cpu_s"] = wall, cpu
-                out[sid] = rec
+            if results is not None:
+                wall = (time.perf_counter() - t0) / len(members)
+                cpu = (time.process_time() - c0) / len(members)
+                for (sid, gains, loaded), result in zip(members, results, strict=True):
+                    rec = error_record(sid, gains, None)
+                    try:
+                        self._fill(rec, result, loaded)
+                    except Exception as e:
+                        _fail(rec, e)
+                    rec["wall_s"], rec["cpu_s"] = wall, cpu
+                    out[sid] = rec
         return [out[sid] for sid, _ in tasks]
 
     def _fill(self, rec: dict[str, Any], result: Result, loaded: Loaded) -> None:

@@ -199,7 +199,9 @@ def _resolve_base(file: Path, base: str) -> Path:
 
 
 def digest(loaded: Loaded) -> str:
-    data = json.dumps(loaded.spec.model_dump(mode="json"), sort_keys=True)
+    """sha256 of the resolved base scenario, keys at their defaults left out (so that a key the
+    schema gains later, with a default, leaves the digests of sweep folders as they were)."""
+    data = json.dumps(loaded.spec.model_dump(mode="json", exclude_defaults=True), sort_keys=True)
     return hashlib.sha256(data.encode()).hexdigest()
 
 

@@ -5,7 +5,7 @@
 mjsync_version: 0.1.0
 sweep_file: /work/main/scenarios/sweeps/ch2_nn.yaml
 base_file: /work/main/scenarios/ch2_sync_nn.yaml
-base_digest: c20646ce3c1daf7d95962caa6ecfa29f6936470bee639744a52b577eff6bc9c0
+base_digest: 4035006556f88c7684b3fb316b8ccb8d437f1ae5d3cf4b51fee31986287f0bfd
 spec:
   schema_version: 1
   name: ch2_nn

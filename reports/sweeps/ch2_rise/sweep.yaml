@@ -5,7 +5,7 @@
 mjsync_version: 0.1.0
 sweep_file: /work/main/scenarios/sweeps/ch2_rise.yaml
 base_file: /work/main/scenarios/ch2_sync_rise.yaml
-base_digest: 11c544b984de53ef03f22c387d57fa571a4aed1cfe394ac2224fd82a21f5bf4e
+base_digest: 44117ca9962e0bb74024496afb989bfd22c50ce5da6c133337bc316a47d12abc
 spec:
   schema_version: 1
   name: ch2_rise

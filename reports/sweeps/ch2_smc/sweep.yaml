@@ -5,7 +5,7 @@
 mjsync_version: 0.1.0
 sweep_file: /work/main/scenarios/sweeps/ch2_smc.yaml
 base_file: /work/main/scenarios/ch2_sync_smc.yaml
-base_digest: 721fd22a650b8e04118bf2daf247e5648babd04a7565051a2704823110287430
+base_digest: 39374cbf42d3ad99f70eb0e1c2abb2ccce00b9ad55656a416e6481322739db2c
 spec:
   schema_version: 1
   name: ch2_smc

@@ -1,0 +1,35 @@
+"""The ideal channel: instant, lossless, exact. The receiver gets the sender's newest broadcast,
+stamped with its send time."""
+
+from __future__ import annotations
+
+from typing import ClassVar, Literal
+
+import numba
+
+from mjsync.channels.base import ChannelModel, ChannelSpec
+from mjsync.loop.abi import CHANNEL
+
+
+class IdealSpec(ChannelSpec):
+    model: Literal["ideal"] = "ideal"
+
+
+@numba.njit(CHANNEL, cache=True)
+def read_ideal(t, k, lo, hi, hist, hist_t, head, count, edges, senders, params, draws, state,
+               out, out_t):  # fmt: skip
+    """out[b, e, lo:hi] = hist[b, sender(e), head, lo:hi] for the edges e of this group."""
+    for b in range(out.shape[0]):
+        for g in range(edges.shape[0]):
+            e = edges[g]
+            s = senders[e]
+            for f in range(lo, hi):
+                out[b, e, f] = hist[b, s, head, f]
+            out_t[b, e] = hist_t[head]
+
+
+class Ideal(ChannelModel):
+    name: ClassVar[str] = "ideal"
+    Spec: ClassVar[type[ChannelSpec]] = IdealSpec
+    kernel: ClassVar[object] = staticmethod(read_ideal)
+    description: ClassVar[str] = "instant, lossless, exact"

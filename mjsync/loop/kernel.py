@@ -1,0 +1,186 @@
+"""The compiled loop: B lanes x N agents, control steps k0..k1, MuJoCo stepped from inside.
+
+One control step (time t = k * dt_control):
+    sense       X[b, i, :2m] = q_i, q_i' of every lane b (the plant's coordinate maps)
+    broadcast   the leaders' and followers' rows enter their senders' history (ring buffers)
+    channels    every edge's message is read from its sender's history (channel kernels)
+    publish     round 1: the law writes its published fields X[..., 2m:], which travel the same
+                channels
+    control     u (B, N, m) from own rows and inbox rows only
+    record      t, q, q', u of every lane; lane 0's qpos at the recording's frame times
+    hooks       after_control (may stop a lane), then per lane: ctrl = u, and per physics step:
+                before_substep hooks (generalized forces), mj_step; then after_step hooks
+
+The kernel returns after the control step in which any lane stopped, so that the driver
+(`mjsync.runner`) can turn the stop codes into reasons and drop the lane. Tuples bundle the
+arrays (their layout is documented where they are built, `mjsync.runner`).
+
+These functions are compiled without numba's reference counting (`_nrt=False`): taking an
+array out of a tuple would otherwise cost two atomic operations, ~160 ns per channel group and
+hook and control step (docs/loop.md). They allocate nothing; the driver owns every array.
+"""
+
+from __future__ import annotations
+
+import numba
+
+from mjsync.loop.abi import LawFn  # noqa: F401  (the first-class types the tuples carry)
+from mjsync.loop.ffi import CTRL, DATA, NBAD, QFRC, QPOS, QVEL, call_mj_step, f8_view, load_i32
+
+# ring: [head, count, size] of the followers' history, then the same for the leaders'
+HEAD, COUNT, SIZE, LHEAD, LCOUNT, LSIZE = range(6)
+# stop rows: [k, stage, hook, code]; stage 1 = after_control, 2 = after_step
+AFTER_CONTROL, AFTER_STEP = 1, 2
+
+
+@numba.njit(cache=True, _nrt=False)
+def sense(sim, X, m):
+    """X[b, i, :m] = qpos[qadr[i]], X[b, i, m:2m] = qvel[dadr[i]] for every lane b."""
+    _, _, nq, nv, _, lanes, _, qadr, dadr, _ = sim
+    for b in range(X.shape[0]):
+        qpos = f8_view(lanes[b, QPOS], nq)
+        qvel = f8_view(lanes[b, QVEL], nv)
+        for i in range(X.shape[1]):
+            for c in range(m):
+                X[b, i, c] = qpos[qadr[i, c]]
+                X[b, i, m + c] = qvel[dadr[i, c]]
+
+
+@numba.njit(cache=True, _nrt=False)
+def _push(hist, hist_t, ring, h, c, s, rows, t, lo, hi):
+    """Advance a ring buffer by one slot and write rows[..., lo:hi] (B, S, F) stamped t."""
+    head = (ring[h] + 1) % ring[s]
+    ring[h] = head
+    ring[c] = min(ring[c] + 1, ring[s])
+    hist_t[head] = t
+    for b in range(hist.shape[0]):
+        for i in range(hist.shape[1]):
+            for f in range(lo, hi):
+                hist[b, i, head, f] = rows[b, i, f]
+
+
+@numba.njit(cache=True, _nrt=False)
+def _write(hist, ring, h, rows, lo, hi):
+    """Write rows[..., lo:hi] into the newest slot (round 1 of the same control step)."""
+    head = ring[h]
+    for b in range(hist.shape[0]):
+        for i in range(hist.shape[1]):
+            for f in range(lo, hi):
+                hist[b, i, head, f] = rows[b, i, f]
+
+
+@numba.njit(cache=True, _nrt=False)
+def _read(groups, t, kk, lo, hi, hist, hist_t, head, count, senders, out, out_t):
+    for g in range(len(groups)):
+        fn, edges, params, draws, state = groups[g]
+        fn(t, kk, lo, hi, hist, hist_t, head, count, edges, senders, params, draws, state, out,
+           out_t)  # fmt: skip
+
+
+@numba.njit(cache=True, _nrt=False)
+def communicate_and_control(t, kk, dt_c, m, net, law, chans, lead_row):
+    """Broadcast, channels, publish, channels, control: u = law.U (B, N, m) at time t.
+
+    X[..., :2m] must hold the sensed state; lead_row (L, 3m) the leaders' broadcast."""
+    (X, inbox, inbox_t, A, eoff, senders, lead, lead_t, Bp, poff, psenders,
+     hist, hist_t, lhist, lhist_t, lrows, ring) = net  # fmt: skip
+    publish, control, publishes, G, S, U, env = law
+    fol, pins = chans
+    F = X.shape[2]
+    for b in range(lrows.shape[0]):
+        for li in range(lrows.shape[1]):
+            for f in range(lrows.shape[2]):
+                lrows[b, li, f] = lead_row[li, f]
+    _push(lhist, lhist_t, ring, LHEAD, LCOUNT, LSIZE, lrows, t, 0, lrows.shape[2])
+    _push(hist, hist_t, ring, HEAD, COUNT, SIZE, X, t, 0, 2 * m)
+    _read(pins, t, kk, 0, lrows.shape[2], lhist, lhist_t, ring[LHEAD], ring[LCOUNT], psenders,
+          lead, lead_t)  # fmt: skip
+    _read(fol, t, kk, 0, 2 * m, hist, hist_t, ring[HEAD], ring[COUNT], senders, inbox, inbox_t)
+    if publishes:
+        publish(t, dt_c, X, inbox, inbox_t, A, eoff, lead, lead_t, Bp, poff, G, S, env, X)
+        _write(hist, ring, HEAD, X, 2 * m, F)
+        _read(fol, t, kk, 2 * m, F, hist, hist_t, ring[HEAD], ring[COUNT], senders, inbox,
+              inbox_t)  # fmt: skip
+    control(t, dt_c, X, inbox, inbox_t, A, eoff, lead, lead_t, Bp, poff, G, S, env, U)
+
+
+@numba.njit(cache=True, _nrt=False)
+def _hooks(hs, kk, j, t, lane, qpos, qvel, qfrc, nbad, u):
+    """Run hooks in order; (index, code) of the first that stops the lane, else (-1, 0)."""
+    for h in range(len(hs)):
+        fn, fdata, idata = hs[h]
+        code = fn(kk, j, t, lane, qpos, qvel, qfrc, nbad, u, fdata, idata)
+        if code != 0:
+            return h, code
+    return -1, 0
+
+
+@numba.njit(cache=True, _nrt=False)
+def run_chunk(k0, k1, timing, sim, net, law, chans, hooks, rec, leaders):
+    """Control steps k0 .. k1-1 (leaders (k1 - k0, L, 3m): their broadcast at each step).
+    Returns the next k: k1, or earlier when a lane stopped (rec's stop rows say which)."""
+    dt, dt_c, n_sub = timing
+    model, step_fn, nq, nv, nu, lanes, lane_id, _qadr, _dadr, act = sim
+    X = net[0]
+    U = law[5]
+    before, after_control, after_step = hooks
+    T, Q, QD, UR, frame_idx, frames, steps, stop, stopped = rec
+    B, N, m = U.shape
+    for b in range(B):
+        stopped[b] = False
+    for k in range(k0, k1):
+        kk = k - k0
+        t = k * dt_c
+        sense(sim, X, m)
+        f = frame_idx[k]
+        if f >= 0:
+            for b in range(B):
+                if lane_id[b] == 0:
+                    qpos = f8_view(lanes[b, QPOS], nq)
+                    for a in range(nq):
+                        frames[f, a] = qpos[a]
+        communicate_and_control(t, kk, dt_c, m, net, law, chans, leaders[kk])
+        T[k] = t
+        any_stop = False
+        for b in range(B):
+            lid = lane_id[b]
+            for i in range(N):
+                for c in range(m):
+                    Q[k, lid, i, c] = X[b, i, c]
+                    QD[k, lid, i, c] = X[b, i, m + c]
+                    UR[k, lid, i, c] = U[b, i, c]
+            qpos = f8_view(lanes[b, QPOS], nq)
+            qvel = f8_view(lanes[b, QVEL], nv)
+            qfrc = f8_view(lanes[b, QFRC], nv)
+            h, code = _hooks(after_control, kk, kk * n_sub, t, lid, qpos, qvel, qfrc,
+                             load_i32(lanes[b, NBAD]), U[b])  # fmt: skip
+            if code != 0:
+                stop[lid, 0], stop[lid, 1], stop[lid, 2], stop[lid, 3] = k, AFTER_CONTROL, h, code
+                stopped[b] = True
+                any_stop = True
+        for b in range(B):
+            if stopped[b]:
+                continue
+            lid = lane_id[b]
+            qpos = f8_view(lanes[b, QPOS], nq)
+            qvel = f8_view(lanes[b, QVEL], nv)
+            qfrc = f8_view(lanes[b, QFRC], nv)
+            ctrl = f8_view(lanes[b, CTRL], nu)
+            for i in range(N):
+                for c in range(m):
+                    ctrl[act[i, c]] = U[b, i, c]
+            for sub in range(n_sub):
+                j = kk * n_sub + sub
+                _hooks(before, kk, j, (k * n_sub + sub) * dt, lid, qpos, qvel, qfrc,
+                       load_i32(lanes[b, NBAD]), U[b])  # fmt: skip
+                call_mj_step(step_fn, model, lanes[b, DATA])
+                steps[lid] += 1
+            h, code = _hooks(after_step, kk, kk * n_sub + n_sub - 1, t, lid, qpos, qvel, qfrc,
+                             load_i32(lanes[b, NBAD]), U[b])  # fmt: skip
+            if code != 0:
+                stop[lid, 0], stop[lid, 1], stop[lid, 2], stop[lid, 3] = k, AFTER_STEP, h, code
+                stopped[b] = True
+                any_stop = True
+        if any_stop:
+            return k + 1
+    return k1
