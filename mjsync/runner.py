@@ -15,6 +15,7 @@ Physics advances by `dt`; the law runs every `control_every` physics steps and i
 from __future__ import annotations
 
 import copy
+import sys
 import time
 import warnings
 from collections.abc import Mapping, Sequence
@@ -122,6 +123,45 @@ def frame_schedule(n_ctrl: int, dt_control: float, rate_hz: float) -> np.ndarray
     return out
 
 
+class KernelError(RuntimeError):
+    """A compiled law, channel model or hook raised an exception inside the loop."""
+
+
+class _compiled_calls:
+    """Around calls of the kernel: numba reports an exception raised inside a first-class
+    function as "unraisable" and goes on (a hook would read as 0, a law leave u as it was);
+    here it is caught and raised as a KernelError at the next `check()` (after each chunk) or
+    on leaving. Also silenced: numba's "experimental" warning for the first-class functions
+    the loop is built on, and a diverging lane's floating-point warnings (the hooks catch its
+    numbers)."""
+
+    def __enter__(self) -> _compiled_calls:
+        self.caught: list[Any] = []
+        self._old = sys.unraisablehook
+        sys.unraisablehook = self.caught.append
+        self._np = np.errstate(all="ignore")
+        self._np.__enter__()
+        self._warn = warnings.catch_warnings()
+        self._warn.__enter__()
+        warnings.simplefilter("ignore", NumbaExperimentalFeatureWarning)
+        return self
+
+    def check(self) -> None:
+        if self.caught:
+            exc = self.caught[0].exc_value
+            self.caught.clear()
+            raise KernelError(
+                f"a compiled function of the loop raised {type(exc).__name__}: {exc}"
+            ) from exc
+
+    def __exit__(self, kind: object, value: object, tb: object) -> None:
+        self._warn.__exit__(None, None, None)
+        self._np.__exit__(None, None, None)
+        sys.unraisablehook = self._old
+        if kind is None:
+            self.check()
+
+
 class _Channels:
     """The channel groups of one edge set (follower edges or pins): edges grouped by model."""
 
@@ -137,6 +177,10 @@ class _Channels:
             model = CHANNELS[name]
             rngs = [stream(seed, "channel", *pairs[e]) for e in edges]
             self.groups.append((model, _i64(edges), [specs[e] for e in edges], rngs))
+        # draws made for control steps a chunk did not reach (it returned early): the next
+        # chunk uses them first, so that the streams do not depend on when lanes stop
+        self.unused: list[np.ndarray | None] = [None] * len(self.groups)
+        self.drawn: list[np.ndarray] = []
 
     def history(self, dt_control: float) -> int:
         return max(model.history_steps(specs, dt_control) for model, _, specs, _ in self.groups)
@@ -144,11 +188,26 @@ class _Channels:
     def states(self, B: int) -> list[np.ndarray]:
         return [_f64((B, len(edges), model.n_state)) for model, edges, _, _ in self.groups]
 
+    def _draws(self, g: int, steps: int) -> np.ndarray:
+        model, _, specs, rngs = self.groups[g]
+        old = self.unused[g]
+        have = 0 if old is None else len(old)
+        new = model.draws(specs, rngs, steps - have) if steps > have else None
+        parts = [x for x in (old, new) if x is not None]
+        out = np.ascontiguousarray(np.concatenate(parts)[:steps]) if parts else None
+        return out if out is not None else model.draws(specs, rngs, 0)
+
     def bundle(self, steps: int, states: list[np.ndarray]) -> tuple:
+        """The groups as the kernel takes them, with draws for the next `steps` steps."""
+        self.drawn = [self._draws(g, steps) for g in range(len(self.groups))]
         return tuple(
-            (model.compiled(), edges, model.params(specs), model.draws(specs, rngs, steps), st)
-            for (model, edges, specs, rngs), st in zip(self.groups, states, strict=True)
+            (model.compiled(), edges, model.params(specs), d, st)
+            for (model, edges, specs, _), d, st in zip(self.groups, self.drawn, states, strict=True)
         )
+
+    def used(self, steps: int) -> None:
+        """The kernel ran `steps` of the steps of the last bundle: keep the rest's draws."""
+        self.unused = [d[steps:] if len(d) > steps else None for d in self.drawn]
 
 
 class Runner:
@@ -226,7 +285,7 @@ class Runner:
             StateBound(bound, self.qadr, self.dadr),
             *hooks,
         ]
-        self._ran = False
+        self._ran = self._stepped = False
 
     # -- the arrays as the kernel takes them ---------------------------------------------
     def _chans(self, steps: int) -> tuple:
@@ -270,11 +329,15 @@ class Runner:
     def control_step(self, t: float, leaders: np.ndarray | None = None) -> np.ndarray:
         """u (B, N, m) at time t from the lanes' current MjData states (no physics step):
         sense, both communication rounds, the law. `leaders` (n_leaders, 3m) overrides the
-        leaders' broadcast. Advances the law's and the channels' state like a loop step."""
-        row = self.leader_rows(np.array([t]))[0] if leaders is None else leaders
+        leaders' broadcast. Advances the law's and the channels' state like a loop step, so a
+        runner used here does not `run()` afterwards."""
+        row = self.leader_rows(np.array([t]))[0] if leaders is None else np.asarray(leaders)
+        want = (len(self.loaded.leaders), 3 * self.m)
+        if row.shape != want:
+            raise ValueError(f"leaders: shape {row.shape}, expected {want}")
+        self._stepped = True
         sim, net, law = tuple(self._sim), tuple(self._net), tuple(self._law)
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", NumbaExperimentalFeatureWarning)
+        with _compiled_calls():
             K.sense(sim, net[0], self.m)
             K.communicate_and_control(
                 t, 0, self.dt_control, self.m, net, law, self._chans(1), np.ascontiguousarray(row)
@@ -287,6 +350,8 @@ class Runner:
         at the scenario's `record.rate_hz` when `record_frames`."""
         if self._ran:
             raise RuntimeError("a Runner runs once: make a new one")
+        if self._stepped:
+            raise RuntimeError("control_step() advanced this runner's state: make a new one")
         self._ran = True
         L, B, N, m, n = self.loaded, self.n_lanes, self.N, self.m, self.n_ctrl
         nL, nq = len(L.leaders), self.world.model.nq
@@ -312,10 +377,7 @@ class Runner:
         stages = {1: self._hooks_of("after_control"), 2: self._hooks_of("after_step")}
         k = 0
         t0 = time.perf_counter()
-        with np.errstate(all="ignore"), warnings.catch_warnings():
-            # a diverging lane's numbers are caught, not warned; first-class functions are
-            # numba's "experimental" feature the loop is built on (mjsync.loop.abi)
-            warnings.simplefilter("ignore", NumbaExperimentalFeatureWarning)
+        with _compiled_calls() as calls:
             while k < n and len(self._sim[6]):
                 k1 = min(n, k + chunk)
                 lead = self.leader_rows(np.arange(k, k1) * self.dt_control)
@@ -324,6 +386,9 @@ class Runner:
                     k, k1, timing, tuple(self._sim), tuple(self._net), tuple(self._law),
                     self._chans(k1 - k), hooks, rec, lead,
                 )  # fmt: skip
+                calls.check()
+                self.fol_channels.used(k_next - k)
+                self.pin_channels.used(k_next - k)
                 QL[k:k_next], QDL[k:k_next] = (
                     lead[: k_next - k, :, :m],
                     lead[: k_next - k, :, m : 2 * m],

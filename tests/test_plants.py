@@ -36,11 +36,12 @@ def test_loop_reads_and_actuates_as_the_plant_says(kind: str, tmp_path) -> None:
     for i, slot in enumerate(runner.world.agents):
         q, qd = plant.read(d, slot)
         assert np.array_equal(X[i, :m], q) and np.array_equal(X[i, m : 2 * m], qd)
-    # one loop step applies u through the same actuators as Plant.actuate
-    res = runner.run()[0]
+    # the loop applies u through the same actuators as Plant.actuate
+    run = Runner(load(p))
+    res = run.run()[0]
     ref = Runner(load(p))
     dr = ref.datas[0]
     for i, slot in enumerate(ref.world.agents):
         plant.actuate(dr, slot, res.u[-1, i])
-    assert np.array_equal(dr.ctrl, d.ctrl)
+    assert np.array_equal(dr.ctrl, run.datas[0].ctrl)
     assert np.abs(res.u).max() > 0  # the plant moved under the law

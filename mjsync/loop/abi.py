@@ -25,7 +25,8 @@ HOOK (k, j, t, lane, qpos, qvel, qfrc, nbad, u, fdata, idata) -> int64
     the batch as built (stable when stopped lanes are dropped), qpos/qvel/qfrc the lane's MjData
     arrays, nbad its count of MuJoCo bad-acceleration warnings, u (N, m) the lane's control,
     fdata (rows, cols) / idata (n,) the hook's own data. Returns 0 to go on, a code > 0 to
-    stop the lane.
+    stop the lane (read after the law and after the physics steps, not before a physics step).
+    An exception raised in any of these functions fails the run (`runner.KernelError`).
 """
 
 from __future__ import annotations

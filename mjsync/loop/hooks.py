@@ -4,7 +4,8 @@ A hook is a compiled function with the HOOK signature of `mjsync.loop.abi`, run 
 of every control step, plus its data (fdata, idata) and, if it can stop a lane, how its stop
 codes read:
 
-    before_substep  before every physics step (generalized forces: the disturbance, ...)
+    before_substep  before every physics step (generalized forces: the disturbance, ...); these
+                    cannot stop a lane (their return value is not read)
     after_control   after the law, before the physics (a non-finite u stops the lane)
     after_step      after the physics steps of the control step (divergence, effort bounds)
 
@@ -164,11 +165,12 @@ def _state_bound(k, j, t, lane, qpos, qvel, qfrc, nbad, u, fdata, idata):
 
 def why_diverged(ctx: StopContext, t: float) -> Divergence:
     """The first agent (in order) whose u, q or q' is not finite or out of bound, or MuJoCo's
-    bad-acceleration warning (naming the agent of the largest |q''|)."""
+    bad-acceleration warning (naming the agent whose dof it flagged)."""
     d = ctx.data
-    if d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > 0:
-        acc = [np.max(np.abs(d.qacc[row])) for row in ctx.dadr]
-        worst = ctx.agents[int(np.nanargmax(acc))] if len(acc) else "?"
+    bad = d.warning[mujoco.mjtWarning.mjWARN_BADQACC]
+    if bad.number > 0:  # MuJoCo reset the state; its warning names the dof (lastinfo)
+        owner = np.flatnonzero((ctx.dadr == bad.lastinfo).any(axis=1))
+        worst = ctx.agents[int(owner[0])] if len(owner) else "?"
         return Divergence(t, worst, "MuJoCo reported a non-finite acceleration")
     for k, name in enumerate(ctx.agents):
         q, qd = d.qpos[ctx.qadr[k]], d.qvel[ctx.dadr[k]]
@@ -252,6 +254,8 @@ class EffortBound(Hook):
         m = len(self.coords)
         if metric == "max_abs_u":
             b = list(bound) if isinstance(bound, Sequence) else [float(bound)] * m
+            if len(b) != m:
+                raise ValueError(f"max_abs_u bounds: {len(b)} given, one per coordinate ({m})")
             self.idata = np.array([0], dtype=np.int64)
         else:
             b = [float(bound)]  # type: ignore[arg-type]
@@ -276,10 +280,10 @@ class EffortBound(Hook):
 # -------------------------------------------------------------------------- stop at a time
 @numba.njit(HOOK, cache=True)
 def _stop_at(k, j, t, lane, qpos, qvel, qfrc, nbad, u, fdata, idata):
-    """Stop when t >= fdata[0, 0], the lanes listed in idata (all when idata[0] < 0)."""
+    """Stop when t >= fdata[0, 0], the lanes listed in idata (all when idata is [-1])."""
     if t < fdata[0, 0]:
         return 0
-    if idata[0] < 0:
+    if idata[0] == -1:
         return 1
     for a in range(idata.shape[0]):
         if idata[a] == lane:
@@ -296,7 +300,8 @@ class StopAt(Hook):
 
     def __init__(self, t: float, lanes: Sequence[int] | None = None, why: str = "asked to stop"):
         self.fdata = np.array([[t]], dtype=float)
-        self.idata = np.array(list(lanes) if lanes else [-1], dtype=np.int64)
+        # [-1]: every lane; [-2]: none (an empty list)
+        self.idata = np.array([-1] if lanes is None else list(lanes) or [-2], dtype=np.int64)
         self.why = why
 
     def data(self, k0: int, k1: int) -> tuple[np.ndarray, np.ndarray]:
