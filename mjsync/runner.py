@@ -376,6 +376,10 @@ class Runner:
         aborted: list[str | None] = [None] * B
         stages = {1: self._hooks_of("after_control"), 2: self._hooks_of("after_step")}
         k = 0
+        with _compiled_calls():  # load (or compile, once) the kernel: not the loop's time
+            none = self.leader_rows(np.zeros(0))
+            K.run_chunk(0, 0, timing, tuple(self._sim), tuple(self._net), tuple(self._law),
+                        self._chans(0), self._hooks(0, 0), rec, none)  # fmt: skip
         t0 = time.perf_counter()
         with _compiled_calls() as calls:
             while k < n and len(self._sim[6]):
