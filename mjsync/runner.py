@@ -443,8 +443,3 @@ class Runner:
             )
             for b in range(B)
         ]
-
-
-def run_one(loaded: Loaded, record_frames: bool = False, hooks: Sequence[Hook] = ()) -> Result:
-    """A single run (B = 1) of the scenario with its own gains."""
-    return Runner(loaded, hooks=hooks).run(record_frames=record_frames)[0]

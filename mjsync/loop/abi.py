@@ -52,10 +52,6 @@ LAW = types.void(
 CHANNEL = types.void(f8, i8, i8, i8, f8_4, f8_1, i8, i8, i8_1, i8_1, f8_2, f8_3, f8_3, f8_3, f8_2)
 HOOK = i8(i8, i8, f8, i8, f8_1, f8_1, f8_1, i8, f8_2, f8_2, i8_1)
 
-LawFn = types.FunctionType(LAW)
-ChannelFn = types.FunctionType(CHANNEL)
-HookFn = types.FunctionType(HOOK)
-
 
 class Compiled(types.WrapperAddressProtocol):
     """A numba-compiled function with one of the signatures above, as the loop kernel takes it.

@@ -62,17 +62,6 @@ def call_mj_step(typingctx, fn, model, data):
 
 
 @intrinsic
-def f8_pointer(typingctx, addr):
-    """The int64 address `addr` as a float64 pointer (for `numba.carray`)."""
-    sig = types.CPointer(types.float64)(types.int64)
-
-    def codegen(context, builder, signature, args):
-        return builder.inttoptr(args[0], ir.DoubleType().as_pointer())
-
-    return sig, codegen
-
-
-@intrinsic
 def f8_view(typingctx, addr, n):
     """A float64 array (n,) over the memory at the int64 address `addr`: no owner, no
     reference count (usable where numba's reference counting is off)."""

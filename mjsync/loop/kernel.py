@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import numba
 
-from mjsync.loop.abi import LawFn  # noqa: F401  (the first-class types the tuples carry)
 from mjsync.loop.ffi import CTRL, DATA, NBAD, QFRC, QPOS, QVEL, call_mj_step, f8_view, load_i32
 
 # ring: [head, count, size] of the followers' history, then the same for the leaders'
