@@ -28,6 +28,7 @@ from numba import NumbaExperimentalFeatureWarning
 from mjsync.channels import CHANNELS, ChannelSpec
 from mjsync.controllers import CONTROLLERS, Gains
 from mjsync.loop import kernel as K
+from mjsync.loop.arrays import LawArgs, Net, Rec, Sim, keep_lanes
 from mjsync.loop.ffi import LaneMemory, mj_step_address
 from mjsync.loop.hooks import (
     STAGES,
@@ -179,7 +180,7 @@ class _Channels:
             self.groups.append((model, _i64(edges), [specs[e] for e in edges], rngs))
         # draws made for control steps a chunk did not reach (it returned early): the next
         # chunk uses them first, so that the streams do not depend on when lanes stop
-        self.unused: list[np.ndarray | None] = [None] * len(self.groups)
+        self.unused = [model.draws(specs, rngs, 0) for model, _, specs, rngs in self.groups]
         self.drawn: list[np.ndarray] = []
 
     def history(self, dt_control: float) -> int:
@@ -189,13 +190,14 @@ class _Channels:
         return [_f64((B, len(edges), model.n_state)) for model, edges, _, _ in self.groups]
 
     def _draws(self, g: int, steps: int) -> np.ndarray:
+        """(steps, edges, n_draws): the unused rows first, then new ones from the streams
+        (never more unused rows than steps: a chunk that follows an early return reaches at
+        least as far as the one before)."""
         model, _, specs, rngs = self.groups[g]
-        old = self.unused[g]
-        have = 0 if old is None else len(old)
-        new = model.draws(specs, rngs, steps - have) if steps > have else None
-        parts = [x for x in (old, new) if x is not None]
-        out = np.ascontiguousarray(np.concatenate(parts)[:steps]) if parts else None
-        return out if out is not None else model.draws(specs, rngs, 0)
+        rows = self.unused[g]
+        if len(rows) < steps:
+            rows = np.concatenate([rows, model.draws(specs, rngs, steps - len(rows))])
+        return np.ascontiguousarray(rows[:steps])
 
     def bundle(self, steps: int, states: list[np.ndarray]) -> tuple:
         """The groups as the kernel takes them, with draws for the next `steps` steps."""
@@ -207,7 +209,7 @@ class _Channels:
 
     def used(self, steps: int) -> None:
         """The kernel ran `steps` of the steps of the last bundle: keep the rest's draws."""
-        self.unused = [d[steps:] if len(d) > steps else None for d in self.drawn]
+        self.unused = [d[steps:] for d in self.drawn]
 
 
 class Runner:
@@ -238,10 +240,10 @@ class Runner:
         self.qadr, self.dadr = _i64(self.world.qadr), _i64(self.world.dadr)
         act = _i64(self.world.act)
         model = self.world.model
-        self._sim = [
+        self._sim = Sim(
             model._address, mj_step_address(), model.nq, model.nv, model.nu,
             self.memory.table, _i64(np.arange(B)), self.qadr, self.dadr, act,
-        ]  # fmt: skip
+        )  # fmt: skip
         # the network
         F = 2 * m + self.law.n_published
         FL = 3 * m
@@ -257,21 +259,21 @@ class Runner:
         self.pin_channels = _Channels([L.links[p] for p in pin_pairs], pin_pairs, L.spec.seed)
         H = self.fol_channels.history(self.dt_control)
         HL = self.pin_channels.history(self.dt_control)
-        self._net = [
+        self._net = Net(
             _f64((B, N, F)), _f64((B, E, F)), _f64((B, E)),
             np.tile(g.a, (B, 1)), _i64(g.eoff), _i64(g.senders),
             _f64((B, P, FL)), _f64((B, P)),
             np.tile(g.b, (B, 1)), _i64(g.poff), _i64(g.pin_leaders),
             _f64((B, N, H, F)), _f64(H), _f64((B, nL, HL, FL)), _f64(HL), _f64((B, nL, FL)),
             _i64([H - 1, 0, H, HL - 1, 0, HL]),
-        ]  # fmt: skip
+        )  # fmt: skip
         self._chan_states = (self.fol_channels.states(B), self.pin_channels.states(B))
         publish, control, publishes = self.law.compiled()
         rngs = [stream(L.spec.seed, "controller", i) for i in L.followers]
-        self._law = [
+        self._law = LawArgs(
             publish, control, publishes, self.law.gain_array(gains),
             self.law.initial_state(gains, rngs), _f64((B, N, m)), _i64(self.law.env()),
-        ]  # fmt: skip
+        )  # fmt: skip
         # hooks: the disturbance first (it sets qfrc_applied, plant forces add to it);
         # divergence before any other stop
         self.disturbance = Disturbance(
@@ -316,11 +318,9 @@ class Runner:
 
     def _keep(self, keep: np.ndarray) -> None:
         """Drop the lanes not in `keep` (bool, current batch) from every batch array."""
-        self._sim[5], self._sim[6] = self._sim[5][keep], self._sim[6][keep]
-        for j in (0, 1, 2, 3, 6, 7, 8, 11, 13, 15):
-            self._net[j] = np.ascontiguousarray(self._net[j][keep])
-        for j in (3, 4, 5):
-            self._law[j] = np.ascontiguousarray(self._law[j][keep])
+        self._sim = keep_lanes(self._sim, keep)
+        self._net = keep_lanes(self._net, keep)
+        self._law = keep_lanes(self._law, keep)
         self._chan_states = tuple(
             [np.ascontiguousarray(s[keep]) for s in states] for states in self._chan_states
         )
@@ -336,13 +336,13 @@ class Runner:
         if row.shape != want:
             raise ValueError(f"leaders: shape {row.shape}, expected {want}")
         self._stepped = True
-        sim, net, law = tuple(self._sim), tuple(self._net), tuple(self._law)
         with _compiled_calls():
-            K.sense(sim, net[0], self.m)
+            K.sense(self._sim, self._net.X, self.m)
             K.communicate_and_control(
-                t, 0, self.dt_control, self.m, net, law, self._chans(1), np.ascontiguousarray(row)
-            )
-        return law[5].copy()
+                t, 0, self.dt_control, self.m, self._net, self._law, self._chans(1),
+                np.ascontiguousarray(row),
+            )  # fmt: skip
+        return self._law.U.copy()
 
     # -- the run -----------------------------------------------------------------------------
     def run(self, record_frames: bool = False) -> list[Result]:
@@ -367,8 +367,14 @@ class Runner:
         frames = _f64((int(frame_idx.max()) + 1 if n else 0, nq))
         steps = np.zeros(B, dtype=np.int64)
         stop = np.full((B, 4), -1, dtype=np.int64)
-        rec = (T, Q, QD, U, frame_idx, frames, steps, stop, np.zeros(B, dtype=np.bool_))
+        rec = Rec(T, Q, QD, U, frame_idx, frames, steps, stop, np.zeros(B, dtype=np.bool_))
         timing = (L.spec.time.dt, self.dt_control, L.spec.time.control_every)
+
+        def chunk_of(k0: int, k1: int, lead: np.ndarray) -> int:
+            """Control steps k0..k1-1 in the kernel; the next k (earlier if a lane stopped)."""
+            return K.run_chunk(k0, k1, timing, self._sim, self._net, self._law,
+                               self._chans(k1 - k0), self._hooks(k0, k1), rec, lead)  # fmt: skip
+
         per_step = 8 * (L.spec.time.control_every * N * m + 3 * nL * m + 1)
         chunk = max(1, min(MAX_CHUNK, CHUNK_BYTES // per_step))
         done = np.full(B, n, dtype=np.int64)
@@ -377,19 +383,13 @@ class Runner:
         stages = {1: self._hooks_of("after_control"), 2: self._hooks_of("after_step")}
         k = 0
         with _compiled_calls():  # load (or compile, once) the kernel: not the loop's time
-            none = self.leader_rows(np.zeros(0))
-            K.run_chunk(0, 0, timing, tuple(self._sim), tuple(self._net), tuple(self._law),
-                        self._chans(0), self._hooks(0, 0), rec, none)  # fmt: skip
+            chunk_of(0, 0, self.leader_rows(np.zeros(0)))
         t0 = time.perf_counter()
         with _compiled_calls() as calls:
-            while k < n and len(self._sim[6]):
+            while k < n and len(self._sim.lane_id):
                 k1 = min(n, k + chunk)
                 lead = self.leader_rows(np.arange(k, k1) * self.dt_control)
-                hooks = self._hooks(k, k1)
-                k_next = K.run_chunk(
-                    k, k1, timing, tuple(self._sim), tuple(self._net), tuple(self._law),
-                    self._chans(k1 - k), hooks, rec, lead,
-                )  # fmt: skip
+                k_next = chunk_of(k, k1, lead)
                 calls.check()
                 self.fol_channels.used(k_next - k)
                 self.pin_channels.used(k_next - k)
@@ -397,8 +397,8 @@ class Runner:
                     lead[: k_next - k, :, :m],
                     lead[: k_next - k, :, m : 2 * m],
                 )
-                D[k:k_next] = self.disturbance.at_control_steps(hooks[0][0][1])[: k_next - k]
-                ids = self._sim[6]
+                D[k:k_next] = self.disturbance.at_control_steps(k_next - k)
+                ids = self._sim.lane_id
                 hit = stop[ids, 0] >= 0
                 for lid in ids[hit]:
                     ks, stage, h, code = (int(v) for v in stop[lid])

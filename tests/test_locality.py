@@ -190,6 +190,6 @@ def test_inbox_edges_are_exactly_the_neighbours() -> None:
         assert pins == ({"L"} if i == "f1" else set())
     runner = Runner(loaded)
     runner.control_step(0.0)
-    X, inbox = runner._net[0], runner._net[1]
+    X, inbox = runner._net.X, runner._net.inbox
     for e, s in enumerate(g.senders):  # each message is its sender's broadcast
         assert np.array_equal(inbox[0, e], X[0, s])

@@ -31,7 +31,7 @@ def test_loop_reads_and_actuates_as_the_plant_says(kind: str, tmp_path) -> None:
     d.qpos[:] = rng.uniform(-1, 1, d.qpos.shape)
     d.qvel[:] = rng.uniform(-1, 1, d.qvel.shape)
     runner.control_step(0.0)
-    X = runner._net[0][0]
+    X = runner._net.X[0]
     m = plant.m
     for i, slot in enumerate(runner.world.agents):
         q, qd = plant.read(d, slot)

@@ -127,11 +127,13 @@ class Disturbance(Hook):
         return np.ascontiguousarray(np.concatenate([e.evaluate(t) for e in self.unique], axis=1))
 
     def data(self, k0: int, k1: int) -> tuple[np.ndarray, np.ndarray]:
-        return self.table(k0, k1), self.idata
+        self._table = self.table(k0, k1)
+        return self._table, self.idata
 
-    def at_control_steps(self, table: np.ndarray) -> np.ndarray:
-        """(K, N, m) d of every agent at the control steps of a table (its first substeps)."""
-        rows = table[:: self.n_sub]
+    def at_control_steps(self, n: int) -> np.ndarray:
+        """(n, N, m) d of every agent at the first n control steps of the last `data` chunk
+        (their first physics steps)."""
+        rows = self._table[: n * self.n_sub : self.n_sub]
         out = np.zeros((len(rows), len(self.cols), self.m))
         for i, col in enumerate(self.cols):
             if col >= 0:

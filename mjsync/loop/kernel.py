@@ -12,8 +12,9 @@ One control step (time t = k * dt_control):
                 before_substep hooks (generalized forces), mj_step; then after_step hooks
 
 The kernel returns after the control step in which any lane stopped, so that the driver
-(`mjsync.runner`) can turn the stop codes into reasons and drop the lane. Tuples bundle the
-arrays (their layout is documented where they are built, `mjsync.runner`).
+(`mjsync.runner`) can turn the stop codes into reasons and drop the lane. Named tuples bundle
+the arrays (`mjsync.loop.arrays` documents each); channel groups and hooks are tuples of
+(compiled function, its arrays).
 
 These functions are compiled without numba's reference counting (`_nrt=False`): taking an
 array out of a tuple would otherwise cost two atomic operations, ~160 ns per channel group and
@@ -35,7 +36,7 @@ AFTER_CONTROL, AFTER_STEP = 1, 2
 @numba.njit(cache=True, _nrt=False)
 def sense(sim, X, m):
     """X[b, i, :m] = qpos[qadr[i]], X[b, i, m:2m] = qvel[dadr[i]] for every lane b."""
-    _, _, nq, nv, _, lanes, _, qadr, dadr, _ = sim
+    nq, nv, lanes, qadr, dadr = sim.nq, sim.nv, sim.lanes, sim.qadr, sim.dadr
     for b in range(X.shape[0]):
         qpos = f8_view(lanes[b, QPOS], nq)
         qvel = f8_view(lanes[b, QVEL], nv)
@@ -83,7 +84,7 @@ def communicate_and_control(t, kk, dt_c, m, net, law, chans, lead_row):
     X[..., :2m] must hold the sensed state; lead_row (L, 3m) the leaders' broadcast."""
     (X, inbox, inbox_t, A, eoff, senders, lead, lead_t, Bp, poff, psenders,
      hist, hist_t, lhist, lhist_t, lrows, ring) = net  # fmt: skip
-    publish, control, publishes, G, S, U, env = law
+    G, S, U, env = law.G, law.S, law.U, law.env
     fol, pins = chans
     F = X.shape[2]
     for b in range(lrows.shape[0]):
@@ -95,12 +96,12 @@ def communicate_and_control(t, kk, dt_c, m, net, law, chans, lead_row):
     _read(pins, t, kk, 0, lrows.shape[2], lhist, lhist_t, ring[LHEAD], ring[LCOUNT], psenders,
           lead, lead_t)  # fmt: skip
     _read(fol, t, kk, 0, 2 * m, hist, hist_t, ring[HEAD], ring[COUNT], senders, inbox, inbox_t)
-    if publishes:
-        publish(t, dt_c, X, inbox, inbox_t, A, eoff, lead, lead_t, Bp, poff, G, S, env, X)
+    if law.publishes:
+        law.publish(t, dt_c, X, inbox, inbox_t, A, eoff, lead, lead_t, Bp, poff, G, S, env, X)
         _write(hist, ring, HEAD, X, 2 * m, F)
         _read(fol, t, kk, 2 * m, F, hist, hist_t, ring[HEAD], ring[COUNT], senders, inbox,
               inbox_t)  # fmt: skip
-    control(t, dt_c, X, inbox, inbox_t, A, eoff, lead, lead_t, Bp, poff, G, S, env, U)
+    law.control(t, dt_c, X, inbox, inbox_t, A, eoff, lead, lead_t, Bp, poff, G, S, env, U)
 
 
 @numba.njit(cache=True, _nrt=False)
@@ -119,11 +120,12 @@ def run_chunk(k0, k1, timing, sim, net, law, chans, hooks, rec, leaders):
     """Control steps k0 .. k1-1 (leaders (k1 - k0, L, 3m): their broadcast at each step).
     Returns the next k: k1, or earlier when a lane stopped (rec's stop rows say which)."""
     dt, dt_c, n_sub = timing
-    model, step_fn, nq, nv, nu, lanes, lane_id, _qadr, _dadr, act = sim
-    X = net[0]
-    U = law[5]
+    model, step_fn, nq, nv, nu = sim.model, sim.step, sim.nq, sim.nv, sim.nu
+    lanes, lane_id, act = sim.lanes, sim.lane_id, sim.act
+    X, U = net.X, law.U
     before, after_control, after_step = hooks
-    T, Q, QD, UR, frame_idx, frames, steps, stop, stopped = rec
+    T, Q, QD, UR, frame_idx, frames = rec.T, rec.Q, rec.QD, rec.U, rec.frame_idx, rec.frames
+    steps, stop, stopped = rec.steps, rec.stop, rec.stopped
     B, N, m = U.shape
     for b in range(B):
         stopped[b] = False
