@@ -147,15 +147,23 @@ class Graph:
         np.add.at(d, self.pin_receivers, self.b)
         return np.diag(d)
 
-    def follower_edges(self) -> list[tuple[str, str]]:
-        """Each undirected edge once (or each directed edge (j, i))."""
+    def links(self) -> list[tuple[str, str]]:
+        """(sender, receiver) of every directed follower edge, in edge order."""
         return [
             (self.followers[s], self.followers[r])
-            for r, s in zip(self.receivers, self.senders, strict=True)
-            if self.directed or r < s
+            for s, r in zip(self.senders, self.receivers, strict=True)
         ]
 
+    def follower_edges(self) -> list[tuple[str, str]]:
+        """Each undirected edge once (or each directed edge (j, i))."""
+        links = self.links()
+        if self.directed:
+            return links
+        pairs = zip(links, self.receivers, self.senders, strict=True)
+        return [link for link, r, s in pairs if r < s]
+
     def pin_edges(self) -> list[tuple[str, str]]:
+        """(leader, follower) of every pin edge, in edge order."""
         return [
             (self.leaders[ld], self.followers[r])
             for r, ld in zip(self.pin_receivers, self.pin_leaders, strict=True)

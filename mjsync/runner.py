@@ -248,13 +248,7 @@ class Runner:
         F = 2 * m + self.law.n_published
         FL = 3 * m
         E, P, nL = len(g.senders), len(g.b), len(L.leaders)
-        fol_pairs = [
-            (g.followers[s], g.followers[r]) for s, r in zip(g.senders, g.receivers, strict=True)
-        ]
-        pin_pairs = [
-            (g.leaders[p], g.followers[r])
-            for p, r in zip(g.pin_leaders, g.pin_receivers, strict=True)
-        ]
+        fol_pairs, pin_pairs = g.links(), g.pin_edges()
         self.fol_channels = _Channels([L.links[p] for p in fol_pairs], fol_pairs, L.spec.seed)
         self.pin_channels = _Channels([L.links[p] for p in pin_pairs], pin_pairs, L.spec.seed)
         H = self.fol_channels.history(self.dt_control)

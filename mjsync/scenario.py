@@ -548,12 +548,9 @@ def _generated_edges(spec: Scenario, names: list[str], file: Path) -> list[tuple
 
 def _links(spec: Scenario, graph: Graph, file: Path) -> dict[tuple[str, str], ChannelSpec]:
     """The channel model of every directed link: comms.default unless comms.links names it."""
-    out: dict[tuple[str, str], ChannelSpec] = {}
-    default = spec.comms.default
-    for s, r in zip(graph.senders, graph.receivers, strict=True):
-        out[(graph.followers[s], graph.followers[r])] = default
-    for p, r in zip(graph.pin_leaders, graph.pin_receivers, strict=True):
-        out[(graph.leaders[p], graph.followers[r])] = default
+    out: dict[tuple[str, str], ChannelSpec] = dict.fromkeys(
+        graph.links() + graph.pin_edges(), spec.comms.default
+    )
     given: set[tuple[str, str]] = set()
     for k, link in enumerate(spec.comms.links):
         key = (link.sender, link.receiver)
