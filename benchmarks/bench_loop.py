@@ -11,6 +11,8 @@ Cases (us per control step; for lanes, per lane):
     scale_ring_arms_256     256 arms on a ring with chords, B = 1, 2 s
     scale_ring_arms_1024    the same ring with 1,024 arms, B = 1, 2 s; also the time to load the
                             scenario and build the Runner (world, arrays)
+    ch2_formation_ships     4 CyberShip II (hydrodynamics hook at every physics step), the 30 s
+    scale_formation_ships_32  32 ships on a ring, B = 1, the scenario's 30 s
 
 `bare_us` is a Python loop of `mujoco.mj_step` on the same compiled model (same integrator and
 time step) from the scenario's initial state, `loop_us` mjsync's whole loop (chunks, tables of
@@ -115,7 +117,8 @@ def build_times(make, repeats: int) -> dict:
 
 
 CASES = ("ch2_sync_rise", "ch2_sync_rise+record", "ch2_sync_rise@32",
-         "scale_ring_arms_256", "scale_ring_arms_1024")  # fmt: skip
+         "scale_ring_arms_256", "scale_ring_arms_1024", "ch2_formation_ships",
+         "scale_formation_ships_32")  # fmt: skip
 
 
 def main() -> None:
@@ -138,6 +141,8 @@ def main() -> None:
         elif name == "scale_ring_arms_1024":
             rec = case(name, with_duration(ring(1024), 2.0), 1, False, args.repeats)
             rec.update(build_times(lambda: ring(1024), args.repeats))
+        elif name in ("ch2_formation_ships", "scale_formation_ships_32"):
+            rec = case(name, load(resolve_scenario(name)), 1, False, args.repeats)
         else:
             sys.exit(f"unknown case {name!r} (cases: {', '.join(CASES)})")
         out.append(rec)

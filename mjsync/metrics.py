@@ -5,6 +5,18 @@
     max_abs_u             per coordinate: max_{t, i} |u_i,j(t)|        the effort bound of Sec. 2.4
     final_tracking_error  max_{t in [t1,t2]} max_i ||q_L - q_i||       the last second by default
 
+With formation offsets the error is q_L - q_i + q_diL (2-38) throughout. Vehicles (plants
+with position and angle coordinates: the ships) also report
+
+    formation_error_pos   max_{t, i} ||(q_L - q_i + q_diL)_pos|| (m)   the last 5 s by default
+    formation_error_yaw   max_{t, i} |(q_L - q_i + q_diL)_angle| (rad)
+    min_separation        min_{t, i<j} ||p_i - p_j|| of the agents' origins (m), whole run
+    contacts              MuJoCo contacts between different agents' hull geoms, summed over
+                          the control steps (evaluated on the trajectory with the hulls made
+                          collidable, so it counts overlaps also when contacts are off)
+    max_force_norm        max_{t, i} ||u_i,pos|| (N), the effort window
+    max_moment            max_{t, i} |u_i,angle| (N m)
+
 All are computed on the control-step samples (the sampled trajectory of the seed). Windows are
 closed intervals. A metric whose window holds no sample (a run that diverged earlier) is NaN,
 written as null in metrics.json, and fails every check on it.
@@ -13,13 +25,16 @@ written as null in metrics.json, and fails every check on it.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
+import mujoco
 import numpy as np
 
+from mjsync.plants.base import Plant
 from mjsync.runner import Result
 from mjsync.scenario import CheckSpec
+from mjsync.world import World, set_contacts
 
 WINDOW_EPS = 1e-9
 
@@ -60,8 +75,90 @@ METRICS = {
 }
 
 
-def compute(result: Result, windows: Mapping[str, tuple[float, float]]) -> dict[str, object]:
-    return {name: fn(result, windows[name]) for name, fn in METRICS.items()}
+def _max_norm(x: np.ndarray) -> float:
+    return float(np.linalg.norm(x, axis=-1).max()) if x.size else math.nan
+
+
+def formation_error_pos(result: Result, window: tuple[float, float], pos: Sequence[int]) -> float:
+    return _max_norm(result.error[window_mask(result.t, window)][..., list(pos)])
+
+
+def formation_error_yaw(result: Result, window: tuple[float, float], ang: Sequence[int]) -> float:
+    e = result.error[window_mask(result.t, window)][..., list(ang)]
+    return float(np.abs(e).max()) if e.size else math.nan
+
+
+def min_separation(result: Result, window: tuple[float, float], pos: Sequence[int]) -> float:
+    """Smallest distance between two agents' origins (inf for one agent)."""
+    p = result.q[window_mask(result.t, window)][..., list(pos)]
+    n = p.shape[1]
+    if len(p) == 0:
+        return math.nan
+    best = math.inf
+    for i in range(n - 1):
+        d = np.linalg.norm(p[:, i + 1 :] - p[:, i : i + 1], axis=-1)
+        best = min(best, float(d.min()))
+    return best
+
+
+def max_force_norm(result: Result, window: tuple[float, float], pos: Sequence[int]) -> float:
+    return _max_norm(result.u[window_mask(result.t, window)][..., list(pos)])
+
+
+def max_moment(result: Result, window: tuple[float, float], ang: Sequence[int]) -> float:
+    u = result.u[window_mask(result.t, window)][..., list(ang)]
+    return float(np.abs(u).max()) if u.size else math.nan
+
+
+def contacts(result: Result, window: tuple[float, float], world: World) -> int:
+    """MuJoCo contacts between hull geoms of different agents, summed over the control steps
+    in the window: the trajectory replayed through mj_collision on the world with its hulls
+    collidable."""
+    spec = world.spec.copy()
+    names = [a.name for a in world.agents]
+    set_contacts(spec, world.plant, names, True)
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    owner = np.full(model.nbody, -1)
+    for k, a in enumerate(world.agents):
+        owner[a.body_ids] = k
+    gowner = owner[model.geom_bodyid]
+    qadr = world.qadr
+    count = 0
+    for q in result.q[window_mask(result.t, window)]:
+        data.qpos[qadr] = q
+        mujoco.mj_kinematics(model, data)
+        mujoco.mj_collision(model, data)
+        if data.ncon:
+            g = data.contact.geom[: data.ncon]
+            count += int(np.count_nonzero(gowner[g[:, 0]] != gowner[g[:, 1]]))
+    return count
+
+
+def compute(
+    result: Result,
+    windows: Mapping[str, tuple[float, float]],
+    plant: Plant | None = None,
+    world: World | None = None,
+) -> dict[str, object]:
+    """Every metric of the run; a vehicle's (`plant` with positions and angles) too, and its
+    contacts when the `world` is given (else null)."""
+    out: dict[str, object] = {name: fn(result, windows[name]) for name, fn in METRICS.items()}
+    if plant is not None and "formation_error_pos" in windows:
+        pos, ang = plant.position_coords, plant.angle_coords
+        out["formation_error_pos"] = formation_error_pos(
+            result, windows["formation_error_pos"], pos
+        )
+        out["formation_error_yaw"] = formation_error_yaw(
+            result, windows["formation_error_yaw"], ang
+        )
+        out["min_separation"] = min_separation(result, windows["min_separation"], pos)
+        out["contacts"] = (
+            math.nan if world is None else contacts(result, windows["contacts"], world)
+        )
+        out["max_force_norm"] = max_force_norm(result, windows["max_force_norm"], pos)
+        out["max_moment"] = max_moment(result, windows["max_moment"], ang)
+    return out
 
 
 @dataclass(frozen=True)

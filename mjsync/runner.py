@@ -27,6 +27,7 @@ from numba import NumbaExperimentalFeatureWarning
 
 from mjsync.channels import CHANNELS, ChannelSpec
 from mjsync.controllers import CONTROLLERS, Gains
+from mjsync.controllers.base import formation_bias
 from mjsync.loop import kernel as K
 from mjsync.loop.arrays import LawArgs, Net, Rec, Sim, keep_lanes
 from mjsync.loop.ffi import LaneMemory, mj_step_address
@@ -72,6 +73,7 @@ class Result:
     d: np.ndarray  # disturbance at the control-step times
     q_leaders: np.ndarray  # (T, n_leaders, m)
     qd_leaders: np.ndarray
+    offsets: np.ndarray  # (n_agents, m) formation offsets q_diL (zeros: synchronization)
     frames: Frames | None
     divergence: Divergence | None
     aborted: str | None
@@ -80,8 +82,10 @@ class Result:
 
     @property
     def error(self) -> np.ndarray:
-        """q_L - q_i for every agent (T, n_agents, m); the first leader when there are several."""
-        return self.q_leaders[:, :1, :] - self.q
+        """q_L - q_i + q_diL for every agent (T, n_agents, m), the (formation) tracking error of
+        (2-38); the first leader when there are several."""
+        e = self.q_leaders[:, :1, :] - self.q
+        return e + self.offsets if np.any(self.offsets) else e
 
     def arrays(self, every: int = 1) -> dict[str, np.ndarray]:
         """The time series (every `every`-th control step) and the names, for trajectory.npz."""
@@ -95,6 +99,7 @@ class Result:
             "e": self.error[k],
             "q_leaders": self.q_leaders[k],
             "qd_leaders": self.qd_leaders[k],
+            "offsets": self.offsets,
             "agents": np.array(self.agents),
             "leaders": np.array(self.leaders),
             "coords": np.array(self.coords),
@@ -109,6 +114,11 @@ def _i64(a: Any) -> np.ndarray:
 
 def _f64(shape: tuple[int, ...]) -> np.ndarray:
     return np.zeros(shape, dtype=np.float64)
+
+
+def _touched(shape: int | tuple[int, ...]) -> np.ndarray:
+    """Zeros, with every page already written (allocation outside the timed loop)."""
+    return np.full(shape, 0.0)
 
 
 def frame_schedule(n_ctrl: int, dt_control: float, rate_hz: float) -> np.ndarray:
@@ -264,22 +274,25 @@ class Runner:
         self._chan_states = (self.fol_channels.states(B), self.pin_channels.states(B))
         publish, control, publishes = self.law.compiled()
         rngs = [stream(L.spec.seed, "controller", i) for i in L.followers]
+        self.offsets = np.array([L.offsets[i] for i in L.followers]).reshape(N, m)
+        bias = formation_bias(self.offsets, g.a, g.senders, g.eoff, g.b, g.poff)
         self._law = LawArgs(
-            publish, control, publishes, self.law.gain_array(gains),
+            publish, control, publishes, self.law.gain_array(gains, bias),
             self.law.initial_state(gains, rngs), _f64((B, N, m)), _i64(self.law.env()),
         )  # fmt: skip
-        # hooks: the disturbance first (it sets qfrc_applied, plant forces add to it);
-        # divergence before any other stop
+        # hooks: the disturbance first (it sets qfrc_applied), the plant's last (forces that
+        # act through its model, e.g. hydrodynamics, read what the others applied); divergence
+        # before any other stop
         self.disturbance = Disturbance(
             [L.disturbances.get(i) for i in L.followers], self.dadr, tspec.dt, tspec.control_every
         )
         bound = L.spec.divergence.max_abs_state
         self.hooks: list[Hook] = [
             self.disturbance,
-            *L.plant.hooks(self.world),
             FiniteControl(),
             StateBound(bound, self.qadr, self.dadr),
             *hooks,
+            *L.plant.hooks(self.world),
         ]
         self._ran = self._stepped = False
 
@@ -349,10 +362,12 @@ class Runner:
         self._ran = True
         L, B, N, m, n = self.loaded, self.n_lanes, self.N, self.m, self.n_ctrl
         nL, nq = len(L.leaders), self.world.model.nq
-        T = _f64(n)
-        Q, QD, U = _f64((n, B, N, m)), _f64((n, B, N, m)), _f64((n, B, N, m))
-        D = _f64((n, N, m))
-        QL, QDL = _f64((n, nL, m)), _f64((n, nL, m))
+        # the results' memory is written once here: np.zeros maps it lazily, and the first
+        # touch of each page inside the loop cost 0.7 us per control step for 32 ships
+        T = _touched(n)
+        Q, QD, U = _touched((n, B, N, m)), _touched((n, B, N, m)), _touched((n, B, N, m))
+        D = _touched((n, N, m))
+        QL, QDL = _touched((n, nL, m)), _touched((n, nL, m))
         frame_idx = (
             frame_schedule(n, self.dt_control, L.spec.record.rate_hz)
             if record_frames
@@ -429,6 +444,7 @@ class Runner:
                 d=D[: done[b]],
                 q_leaders=QL[: done[b]],
                 qd_leaders=QDL[: done[b]],
+                offsets=self.offsets,
                 frames=fr if b == 0 else None,
                 divergence=divergence[b],
                 aborted=aborted[b],

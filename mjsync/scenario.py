@@ -32,7 +32,18 @@ from mjsync.rng import stream
 SCHEMA_VERSION = 1
 NAME_PATTERN = r"^[A-Za-z][A-Za-z0-9_]*$"
 METRIC_NAMES = ("J", "max_u_norm", "max_abs_u", "final_tracking_error")
-MetricName = Literal["J", "max_u_norm", "max_abs_u", "final_tracking_error"]
+# metrics of plants with position and angle coordinates (`Plant.position_coords`, ...)
+FORMATION_METRICS = (
+    "formation_error_pos", "formation_error_yaw", "min_separation", "contacts",
+    "max_force_norm", "max_moment",
+)  # fmt: skip
+VECTOR_METRICS = ("max_abs_u",)  # one value per coordinate
+
+
+def metric_names(plant: Plant) -> tuple[str, ...]:
+    """The metrics a run of this plant reports."""
+    vehicle = bool(plant.position_coords) and bool(plant.angle_coords)
+    return METRIC_NAMES + (FORMATION_METRICS if vehicle else ())
 
 
 class ScenarioError(Exception):
@@ -60,6 +71,7 @@ class TimeSpec(Strict):
 
 class PlantSpec(Strict):
     kind: str
+    contacts: bool = Field(False, description="the plant's hull geoms of different agents collide")
 
     @field_validator("kind")
     @classmethod
@@ -74,6 +86,19 @@ class AgentSpec(Strict):
     params: dict[str, Any] = Field(default_factory=dict)
     q0: list[float] | None = None
     qd0: list[float] | None = None
+    offset: list[float] | None = Field(
+        None, description="q_diL of (2-38): the agent's place relative to the leader"
+    )
+
+
+class FormationSpec(Strict):
+    """Formation offsets of generated agents, in the plant's position coordinates."""
+
+    kind: Literal["grid", "circle"]
+    columns: int | None = Field(None, ge=1, description="grid: agents per row")
+    spacing: float | None = Field(None, gt=0, description="grid: m between slots")
+    behind: float = Field(0.0, description="grid: m from the leader back (-x) to the first row")
+    radius: float | None = Field(None, gt=0, description="circle: m")
 
 
 class AgentsGenerator(Strict):
@@ -86,8 +111,14 @@ class AgentsGenerator(Strict):
         default_factory=dict,
         description="relative spread s: the parameter is drawn uniformly in p (1 +- s)",
     )
-    q0: list[float] | None = None
+    q0: list[float] | Literal["slot"] | None = Field(
+        None, description="every agent's q(0), or \"slot\": the leader's q(0) plus the offset"
+    )
     qd0: list[float] | None = None
+    offsets: FormationSpec | None = None
+    scatter: list[float] | None = Field(
+        None, description="q(0) drawn uniformly in q0 +- scatter per coordinate"
+    )
 
 
 class TrajectorySpec(Strict):
@@ -150,17 +181,8 @@ class WindowSpec(Strict):
     window: tuple[float, float] | None = None
 
 
-class MetricsSpec(Strict):
-    """Windows [t1, t2] (s) of the reported metrics; defaults in `default_windows`."""
-
-    J: WindowSpec = Field(default_factory=WindowSpec)
-    max_u_norm: WindowSpec = Field(default_factory=WindowSpec)
-    max_abs_u: WindowSpec = Field(default_factory=WindowSpec)
-    final_tracking_error: WindowSpec = Field(default_factory=WindowSpec)
-
-
 class CheckSpec(Strict):
-    metric: MetricName
+    metric: str
     max: float | list[float] | None = None
     min: float | list[float] | None = None
 
@@ -189,7 +211,9 @@ class Scenario(Strict):
     disturbance: dict[str, DisturbanceSpec] = Field(default_factory=dict)
     comms: CommsSpec = Field(default_factory=CommsSpec)
     controller: ControllerSpec
-    metrics: MetricsSpec = Field(default_factory=MetricsSpec)
+    metrics: dict[str, WindowSpec] = Field(
+        default_factory=dict, description="windows [t1, t2] (s); defaults: default_windows"
+    )
     checks: list[CheckSpec] = Field(default_factory=list)
     record: RecordSpec = Field(default_factory=RecordSpec)
     divergence: DivergenceSpec = Field(default_factory=DivergenceSpec)
@@ -218,6 +242,7 @@ class Loaded:
     leaders: dict[str, ExprTrajectory]
     disturbances: dict[str, VectorExpr]
     graph: Graph
+    offsets: dict[str, np.ndarray]  # q_diL (m,) of every follower (zeros: synchronization)
     links: dict[tuple[str, str], ChannelSpec]  # (sender, receiver) -> its channel model
     gains: dict[str, Gains]
     windows: dict[str, tuple[float, float]]
@@ -277,12 +302,13 @@ def key_path(loc: tuple[Any, ...]) -> str:
 
 
 # a union's member as pydantic names it in an error's location (not a key of the file)
-_TYPE_MISMATCH = ("list_type", "dict_type", "model_type", "model_attributes_type")
+_TYPE_MISMATCH = ("list_type", "dict_type", "model_type", "model_attributes_type", "float_type")
 
 
 def _branch(part: object) -> bool:
     return isinstance(part, str) and (
-        part.startswith(("tuple[", "function-", "list[", "dict[")) or part in _MODEL_NAMES
+        part.startswith(("tuple[", "function-", "list[", "dict[", "constrained-"))
+        or part in _MODEL_NAMES
     )
 
 
@@ -326,12 +352,21 @@ def parse(raw: Any, file: Path) -> Scenario:
 
 def default_windows(duration: float) -> dict[str, tuple[float, float]]:
     """J over [2, T] (the seed's (2-37) on [2, 10]); efforts over [0.2, T] (Sec. 2.4);
-    final tracking error over the last second."""
+    final tracking error over the last second; formation errors over the last 5 s;
+    separation and contacts over the whole run."""
+    effort = (min(0.2, duration / 50), duration)
+    last5 = (max(0.0, duration - 5.0), duration)
     return {
         "J": (min(2.0, duration / 5), duration),
-        "max_u_norm": (min(0.2, duration / 50), duration),
-        "max_abs_u": (min(0.2, duration / 50), duration),
+        "max_u_norm": effort,
+        "max_abs_u": effort,
         "final_tracking_error": (max(0.0, duration - 1.0), duration),
+        "formation_error_pos": last5,
+        "formation_error_yaw": last5,
+        "min_separation": (0.0, duration),
+        "contacts": (0.0, duration),
+        "max_force_norm": effort,
+        "max_moment": effort,
     }
 
 
@@ -354,7 +389,9 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
     def fail(path: str, reason: str) -> ScenarioError:
         return ScenarioError(file, path, reason)
 
-    agents = _agents(spec, file)
+    if spec.plant.contacts and not plant.hull_geoms:
+        raise fail("plant.contacts", f"the {plant.kind} plant has no hull geoms to collide")
+    agents, slots = _agents(spec, plant, file)
     names = [a.name for a, _ in agents]
     known = set(names)
     if len(known) < len(names):
@@ -379,11 +416,17 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
             plant.spec(params[a.name])  # realizability (e.g. positive inertias)
         except ValueError as e:
             raise fail(f"{where}.params", str(e)) from None
-        for key, val in (("q0", a.q0), ("qd0", a.qd0)):
+        for key, val in (("q0", a.q0), ("qd0", a.qd0), ("offset", a.offset)):
             if val is not None and len(val) != m:
                 raise fail(f"{where}.{key}", f"needs {m} values ({', '.join(plant.coords)})")
+            if val is not None and not all(math.isfinite(v) for v in val):
+                raise fail(f"{where}.{key}", "values must be finite")
         q0[a.name] = np.array(a.q0 if a.q0 is not None else np.zeros(m), dtype=float)
         qd0[a.name] = np.array(a.qd0 if a.qd0 is not None else np.zeros(m), dtype=float)
+    offsets = {
+        a.name: np.array(a.offset if a.offset is not None else np.zeros(m), dtype=float)
+        for a, _ in agents
+    }
 
     leaders = {
         ldr.name: ExprTrajectory(
@@ -391,6 +434,10 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
         )
         for k, ldr in enumerate(spec.leaders)
     }
+    if slots:  # generated agents starting at their slot: q_L(0) + q_diL + scatter
+        qL0 = next(iter(leaders.values())).sample(np.zeros(1))[0][0]
+        for name, jitter in slots.items():
+            q0[name] = qL0 + offsets[name] + jitter
 
     net = spec.network
     edges = []
@@ -452,6 +499,15 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
         except ValidationError as err:
             where = f"controller.per_agent.{i}" if i in ctl.per_agent else "controller.gains"
             raise first_error(file, err, prefix=where) from None
+    if any(np.any(d != 0) for d in offsets.values()) and not cls.formation:
+        where = "agents.offsets" if not isinstance(spec.agents, list) else "agents"
+        raise fail(where, f"the {ctl.type} controller has no formation error (offsets need rise)")
+    for i in names:
+        try:
+            cls(m).gain_row(gains[i])
+        except ValueError as e:
+            where = f"controller.per_agent.{i}" if i in ctl.per_agent else "controller.gains"
+            raise fail(where, str(e)) from None
     if cls.sync_to_one_leader:
         if len(lnames) != 1:
             raise fail(
@@ -465,8 +521,15 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
 
     T = spec.time.duration
     windows = default_windows(T)
-    for name in METRIC_NAMES:
-        w = getattr(spec.metrics, name).window
+    known_metrics = metric_names(plant)
+    windows = {k: v for k, v in windows.items() if k in known_metrics}
+    for name, ws in spec.metrics.items():
+        if name not in known_metrics:
+            raise fail(
+                f"metrics.{name}",
+                f"unknown metric '{name}' (known for {plant.kind}: {', '.join(known_metrics)})",
+            )
+        w = ws.window
         if w is not None:
             if not (0 <= w[0] < w[1] <= T + 1e-12):
                 raise fail(
@@ -474,11 +537,16 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
                 )
             windows[name] = (float(w[0]), float(w[1]))
     for k, c in enumerate(spec.checks):
+        if c.metric not in known_metrics:
+            raise fail(
+                f"checks[{k}].metric",
+                f"unknown metric '{c.metric}' (known for {plant.kind}: {', '.join(known_metrics)})",
+            )
         if c.max is None and c.min is None:
             raise fail(f"checks[{k}]", "a check needs a bound: max, min or both")
         for key in ("max", "min"):
             b = getattr(c, key)
-            vector_metric = c.metric == "max_abs_u"
+            vector_metric = c.metric in VECTOR_METRICS
             if isinstance(b, list) and (not vector_metric or len(b) != m):
                 want = f"a list of {m} bounds" if vector_metric else "one number"
                 raise fail(f"checks[{k}].{key}", f"{c.metric} takes {want}")
@@ -487,8 +555,9 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
     if spec.time.dt * spec.time.control_every > T:
         raise fail("time", "control period dt * control_every exceeds the duration")
     return Loaded(
-        spec, file, plant, params, q0, qd0, leaders, disturbances, graph, links, gains, windows
-    )
+        spec, file, plant, params, q0, qd0, leaders, disturbances, graph, offsets, links, gains,
+        windows,
+    )  # fmt: skip
 
 
 ALL = "*"  # disturbance key: every follower without an entry of its own
@@ -498,27 +567,79 @@ def _names(names: list[str], limit: int = 8) -> str:
     return ", ".join(names[:limit]) + (f", ... ({len(names)} in all)" if len(names) > limit else "")
 
 
-def _agents(spec: Scenario, file: Path) -> list[tuple[AgentSpec, str]]:
+def _agents(
+    spec: Scenario, plant: Plant, file: Path
+) -> tuple[list[tuple[AgentSpec, str]], dict[str, np.ndarray]]:
     """The followers as (AgentSpec, key path), listed or generated (parameters drawn from the
-    scenario's stream "agents": p (1 + s U(-1, 1)) for each parameter with a spread s)."""
+    scenario's stream "agents": p (1 + s U(-1, 1)) for each parameter with a spread s, then
+    the initial scatter U(-1, 1) s per coordinate), and for generated agents that start at
+    their slot, their scatter (resolved against the leader by `resolve`)."""
     if isinstance(spec.agents, list):
-        return [(a, f"agents[{k}]") for k, a in enumerate(spec.agents)]
+        return [(a, f"agents[{k}]") for k, a in enumerate(spec.agents)], {}
     gen = spec.agents
+    m = plant.m
     for key in gen.spread:
         if key not in gen.params:
             raise ScenarioError(file, f"agents.spread.{key}", "no such entry in agents.params")
         if not (0 <= gen.spread[key] < 1):
             raise ScenarioError(file, f"agents.spread.{key}", "must be in [0, 1)")
+    for key in ("q0", "qd0", "scatter"):
+        val = getattr(gen, key)
+        if isinstance(val, list) and len(val) != m:
+            raise ScenarioError(
+                file, f"agents.{key}", f"needs {m} values ({', '.join(plant.coords)})"
+            )
+        if isinstance(val, list) and not all(math.isfinite(v) for v in val):
+            raise ScenarioError(file, f"agents.{key}", "values must be finite")
+    offsets = _formation(gen, plant, file)
     rng = stream(spec.seed, "agents")
     keys = list(gen.spread)
     u = rng.uniform(-1.0, 1.0, (gen.count, len(keys)))
-    out = []
+    scatter = np.zeros((gen.count, m))
+    if gen.scatter is not None:
+        scatter = rng.uniform(-1.0, 1.0, (gen.count, m)) * np.asarray(gen.scatter, float)
+    out, slots = [], {}
     for k in range(gen.count):
         params = dict(gen.params)
         for j, key in enumerate(keys):
             params[key] = gen.params[key] * (1.0 + gen.spread[key] * u[k, j])
-        a = AgentSpec(name=f"{gen.prefix}{k + 1}", params=params, q0=gen.q0, qd0=gen.qd0)
+        name = f"{gen.prefix}{k + 1}"
+        q0 = gen.q0
+        if q0 == "slot":
+            slots[name], q0 = scatter[k], None
+        elif gen.scatter is not None:
+            q0 = list(np.asarray(q0 if q0 is not None else np.zeros(m), float) + scatter[k])
+        off = None if offsets is None else list(offsets[k])
+        a = AgentSpec(name=name, params=params, q0=q0, qd0=gen.qd0, offset=off)
         out.append((a, "agents"))
+    return out, slots
+
+
+def _formation(gen: AgentsGenerator, plant: Plant, file: Path) -> np.ndarray | None:
+    """(count, m) offsets q_diL of generated agents from `agents.offsets`, or None."""
+    f = gen.offsets
+    if f is None:
+        if gen.q0 == "slot":
+            raise ScenarioError(file, "agents.q0", '"slot" needs agents.offsets')
+        return None
+    pos = plant.position_coords
+    if len(pos) < 2:
+        raise ScenarioError(file, "agents.offsets", f"the {plant.kind} plant has no positions")
+    out = np.zeros((gen.count, plant.m))
+    k = np.arange(gen.count)
+    if f.kind == "grid":
+        for key in ("columns", "spacing"):
+            if getattr(f, key) is None:
+                raise ScenarioError(file, f"agents.offsets.{key}", "required for a grid")
+        assert f.columns is not None and f.spacing is not None
+        row, col = np.divmod(k, f.columns)
+        out[:, pos[0]] = -f.behind - row * f.spacing
+        out[:, pos[1]] = ((f.columns - 1) / 2 - col) * f.spacing
+    else:
+        if f.radius is None:
+            raise ScenarioError(file, "agents.offsets.radius", "required for a circle")
+        ang = 2 * np.pi * k / gen.count
+        out[:, pos[0]], out[:, pos[1]] = f.radius * np.cos(ang), f.radius * np.sin(ang)
     return out
 
 

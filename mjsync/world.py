@@ -11,6 +11,10 @@ Layout: up to `RING_MAX` agents on a ring, neighbours at least `plant.spacing` a
 edge a visible chord); more on a square-ish grid `plant.spacing` apart, row-major from the top
 left (+y up), centred at the origin. Visual geoms never collide (contype = conaffinity = 0).
 
+A plant whose agents share one earth-fixed frame (`Plant.shared_frame`: the ships) puts every
+base at the origin, so its coordinates are positions in that frame; its ground covers the
+leaders' path and the agents' start. `plant.contacts: true` lets the plant's hull geoms collide.
+
 Leaders are virtual: not in the physics. Each has a kinematic *ghost* model (one agent of the
 same plant) that the recorder poses at q_L(t): at the ring's centre, or for a grid in a row one
 spacing beyond its first row, centred in x (the grid's centre may hold an agent).
@@ -231,15 +235,22 @@ class World:
         spec_t = loaded.spec.time
         plant = self.plant = loaded.plant
         names = list(loaded.followers)
-        bases = layout(len(names), plant.spacing)
-        self.ghost_bases = ghost_positions(len(loaded.leaders), len(names), plant.spacing)
-        world = compose(
-            plant, [(n, loaded.params[n], b) for n, b in zip(names, bases, strict=True)]
-        )
+        self.params = [loaded.params[n] for n in names]
+        if plant.shared_frame:
+            bases = [np.zeros(3) for _ in names]
+            self.ghost_bases = [np.zeros(3) for _ in loaded.leaders]
+        else:
+            bases = layout(len(names), plant.spacing)
+            self.ghost_bases = ghost_positions(len(loaded.leaders), len(names), plant.spacing)
+        world = compose(plant, list(zip(names, self.params, bases, strict=True)))
         world.modelname = loaded.spec.name
         world.option.timestep = spec_t.dt
         world.option.integrator = INTEGRATORS[spec_t.integrator]
-        if len(names) <= RING_MAX:
+        if loaded.spec.plant.contacts:
+            set_contacts(world, plant, names, True)
+        if plant.shared_frame:
+            half = shared_extent(loaded) + plant.spacing
+        elif len(names) <= RING_MAX:
             half = plant.spacing * (len(names) + 1)
         else:
             half = float(np.max(np.abs([*bases, *self.ghost_bases]))) + plant.spacing
@@ -286,6 +297,28 @@ class World:
         order = np.argsort(owner[1:], kind="stable") + 1
         counts = np.bincount(owner[1:], minlength=len(names))
         return [ids.tolist() for ids in np.split(order, np.cumsum(counts)[:-1])]
+
+
+def set_contacts(spec: mujoco.MjSpec, plant: Plant, names: list[str], on: bool) -> None:
+    """Let the plant's hull geoms of different agents collide (or not)."""
+    flag = 1 if on else 0
+    for n in names:
+        for g in plant.hull_geoms:
+            geom = spec.geom(f"{n}/{g}")
+            geom.contype = geom.conaffinity = flag
+
+
+def shared_extent(loaded: Loaded) -> float:
+    """Half-width of a square around the origin holding the agents' start and the leaders'
+    planar path (sampled at 1 s), for a shared-frame plant's ground."""
+    T = loaded.spec.time.duration
+    t = np.linspace(0.0, T, max(2, int(T) + 1))
+    pts = [np.abs(np.asarray(q)[:2]) for q in loaded.q0.values()]
+    for traj in loaded.leaders.values():
+        pts.append(np.abs(traj.sample(t)[0][:, :2]).max(axis=0))
+    far = max((float(np.max(p)) for p in pts), default=0.0)
+    off = max((float(np.max(np.abs(o[:2]))) for o in loaded.offsets.values()), default=0.0)
+    return far + off
 
 
 def ghost_model(plant: Plant, base: np.ndarray) -> tuple[mujoco.MjModel, np.ndarray]:

@@ -240,8 +240,9 @@ _CODE_NAMES = {
 
 
 def test_generated_code_holds_only_whitelisted_names(monkeypatch: pytest.MonkeyPatch) -> None:
-    """sympy.lambdify compiles code printed from the sympy tree: it names nothing but t and
-    numpy functions, whatever the user wrote (names in the text never get that far)."""
+    """sympy.lambdify compiles code printed from the sympy tree: it names nothing but t,
+    numpy functions and its own common-subexpression temporaries x0, x1, ..., whatever the
+    user wrote (names in the text never get that far)."""
     sources: list[str] = []
     real_compile, real_exec = builtins.compile, builtins.exec
 
@@ -264,6 +265,7 @@ def test_generated_code_holds_only_whitelisted_names(monkeypatch: pytest.MonkeyP
     assert len(generated) >= 3  # values; values and derivatives; parse("sin(t)")
     for src in sources:
         names = set(re.findall(r"[A-Za-z_][A-Za-z0-9_]*", re.sub(r"\d[\d.]*e[-+]?\d+", "", src)))
+        names = {n for n in names if not re.fullmatch(r"x\d+", n)}  # lambdify's cse temporaries
         assert names <= _CODE_NAMES | {"import", "from"}, (names - _CODE_NAMES, src)
 
 

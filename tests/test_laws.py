@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from mjsync.controllers import CONTROLLERS
-from mjsync.controllers.base import Law
+from mjsync.controllers.base import Law, formation_bias
 from mjsync.graph import Graph
 from mjsync.rng import stream
 
@@ -291,3 +291,60 @@ def test_nn_first_layer_is_seeded_and_the_same_in_every_lane() -> None:
     assert np.array_equal(again[0], S[0])
     other = law.initial_state([[g]], [stream(8, "controller", "i")])
     assert not np.array_equal(other[0], S[0])
+
+
+# ------------------------------------------------------------------ formation (2-38)
+@pytest.mark.parametrize("m", [2, 3])
+def test_rise_formation_is_2_38_per_agent(m: int) -> None:
+    """With offsets q_diL and a diagonal k, RISE's e2 and u are the seed's (2-38), (2-6),
+    (2-13), (2-14) written per agent with the neighbours' offsets."""
+    rng = np.random.default_rng(38 + m)
+    law = CONTROLLERS["rise"](m)
+    model = CONTROLLERS["rise"].GainsModel
+    gains = [[model(k=list(rng.uniform(20, 60, m)), alpha1=3.0, alpha2=5.0, chi=50.0)
+              for _ in FOLLOWERS] for _ in range(B)]  # fmt: skip
+    d = rng.uniform(-3, 3, (len(FOLLOWERS), m))
+    bias = formation_bias(d, GRAPH.a, GRAPH.senders, GRAPH.eoff, GRAPH.b, GRAPH.poff)
+    c = Case("rise", m, seed=m)
+    c.gains, c.G = gains, law.gain_array(gains, bias)
+    S = law.initial_state(gains, [])
+    nu = np.zeros((B, len(FOLLOWERS), m))
+    e2_0 = None
+    for _ in range(STEPS):
+        X, inbox, pub_in, lead = c.step_inputs()
+        law.publish_kernel(*c.args(X, inbox, lead, S), c.env, X)
+        e2_k = S[..., 2 * m : 3 * m].copy()
+        inbox[..., 2 * m :] = pub_in
+        u = np.zeros((B, len(FOLLOWERS), m))
+        law.control_kernel(*c.args(X, inbox, lead, S), c.env, u)
+        e2 = np.zeros((B, len(FOLLOWERS), m))
+        for b in range(B):
+            for i in range(len(FOLLOWERS)):
+                ib = agent_view(c, X, inbox, lead, b, i)
+                eF1 = np.zeros(m)
+                eF1d = np.zeros(m)
+                for j, a in ib.a.items():
+                    dj = d[FOLLOWERS.index(j)]
+                    eF1 += a * ((ib.neighbours[j]["q"] - dj) - (ib.q - d[i]))
+                    eF1d += a * (ib.neighbours[j]["qd"] - ib.qd)
+                for leader, bl in ib.b.items():
+                    eF1 += bl * (ib.leaders[leader]["q"] - (ib.q - d[i]))
+                    eF1d += bl * (ib.leaders[leader]["qd"] - ib.qd)
+                e2[b, i] = eF1d + 3.0 * eF1
+        np.testing.assert_allclose(e2_k, e2, rtol=1e-12, atol=1e-12)
+        e2_0 = e2 if e2_0 is None else e2_0
+        k = np.array([[g.k for g in lane] for lane in gains])
+        np.testing.assert_allclose(u, (k + 1) * (e2 - e2_0) + nu, rtol=1e-12, atol=1e-12)
+        nu = S[..., :m].copy()
+    assert np.abs(bias).max() > 0
+
+
+def test_zero_offsets_are_synchronization_bit_for_bit() -> None:
+    """formation_bias of zero offsets is zero, and RISE with it is the synchronization law of
+    the per-agent equations above, bit for bit (test_law_matches_its_equations_per_agent)."""
+    z = np.zeros((len(FOLLOWERS), 3))
+    bias = formation_bias(z, GRAPH.a, GRAPH.senders, GRAPH.eoff, GRAPH.b, GRAPH.poff)
+    assert np.array_equal(bias, z)
+    law = CONTROLLERS["rise"](3)
+    gains = lane_gains("rise", CASES["rise"])
+    assert np.array_equal(law.gain_array(gains, bias), law.gain_array(gains))

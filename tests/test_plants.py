@@ -7,13 +7,14 @@ import numpy as np
 import pytest
 import yaml
 
+from mjsync.paths import scenarios_dir
 from mjsync.plants import PLANTS
 from mjsync.runner import Runner
 from mjsync.scenario import load
 from tests.conftest import DEFAULT, SHORT, deep_update
 
 # a scenario per plant kind (the Chapter 2 network for the arm)
-SCENARIOS = {"two_link_arm": DEFAULT}
+SCENARIOS = {"two_link_arm": DEFAULT, "cybership2": scenarios_dir() / "ch2_formation_ships.yaml"}
 
 
 def test_every_plant_has_a_scenario() -> None:
@@ -23,6 +24,7 @@ def test_every_plant_has_a_scenario() -> None:
 @pytest.mark.parametrize("kind", sorted(PLANTS))
 def test_loop_reads_and_actuates_as_the_plant_says(kind: str, tmp_path) -> None:
     raw = deep_update(yaml.safe_load(SCENARIOS[kind].read_text()), SHORT)
+    raw["metrics"] = SHORT["metrics"]  # the short run's windows only
     p = tmp_path / "s.yaml"
     p.write_text(yaml.safe_dump(raw))
     runner = Runner(load(p))

@@ -16,7 +16,16 @@ from mjsync.plants import get_plant
 from mjsync.plants.base import Plant, PlantParams
 from mjsync.plants.two_link_arm import ArmParams, inertials
 from mjsync.scenario import load
-from mjsync.world import INTEGRATORS, RING_MAX, World, _ground, grid_shape, layout, ring_positions
+from mjsync.world import (
+    INTEGRATORS,
+    RING_MAX,
+    World,
+    _ground,
+    grid_shape,
+    layout,
+    ring_positions,
+    shared_extent,
+)
 
 PLANT = get_plant("two_link_arm")
 TABLE_2_1 = [
@@ -29,16 +38,25 @@ TABLE_2_1 = [
 
 def reference_model(loaded: Any) -> mujoco.MjModel:
     """The composition this module replaced: each agent's spec, parsed from the plant's file,
-    attached under prefix "<agent>/" in a frame on the ring."""
+    attached under prefix "<agent>/" in a frame on the ring (at the origin for a plant whose
+    agents share one frame)."""
     plant, names = loaded.plant, list(loaded.followers)
     world = mujoco.MjSpec()
     world.modelname = loaded.spec.name
     world.option.timestep = loaded.spec.time.dt
     world.option.integrator = INTEGRATORS[loaded.spec.time.integrator]
-    _ground(world, plant.spacing * (len(names) + 1))
-    for name, base in zip(names, ring_positions(len(names), plant.spacing), strict=True):
+    if plant.shared_frame:
+        _ground(world, shared_extent(loaded) + plant.spacing)
+        bases = [np.zeros(3)] * len(names)
+    else:
+        _ground(world, plant.spacing * (len(names) + 1))
+        bases = ring_positions(len(names), plant.spacing)
+    for name, base in zip(names, bases, strict=True):
         agent = mujoco.MjSpec.from_file(str(model_path(plant.model_file)))
         plant.configure(agent, loaded.params[name])
+        if loaded.spec.plant.contacts:
+            for g in plant.hull_geoms:
+                agent.geom(g).contype = agent.geom(g).conaffinity = 1
         world.attach(agent, prefix=f"{name}/", frame=world.worldbody.add_frame(pos=base))
     return world.compile()
 
@@ -101,7 +119,11 @@ class StandIn:
 def stand_in(n: int, n_leaders: int = 2) -> StandIn:
     names = tuple(f"a{k}" for k in range(n))
     return StandIn(
-        spec=SimpleNamespace(name="big", time=SimpleNamespace(dt=0.001, integrator="Euler")),
+        spec=SimpleNamespace(
+            name="big",
+            time=SimpleNamespace(dt=0.001, integrator="Euler"),
+            plant=SimpleNamespace(contacts=False),
+        ),
         plant=PLANT,
         followers=names,
         params={a: TABLE_2_1[k % 4] for k, a in enumerate(names)},

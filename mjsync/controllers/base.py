@@ -45,6 +45,7 @@ class Law:
     GainsModel: ClassVar[type[Gains]]
     publishes: ClassVar[tuple[str, ...]] = ()  # published fields, m values each
     sync_to_one_leader: ClassVar[bool] = False  # needs one leader and Assumption 2.5
+    formation: ClassVar[bool] = False  # takes formation offsets q_diL: G rows end with c_i (m)
     description: ClassVar[str] = ""
     publish_kernel: ClassVar[object | None] = None  # numba dispatchers with the LAW signature
     control_kernel: ClassVar[object]
@@ -57,9 +58,15 @@ class Law:
         """One follower's gains as the G row (default: the model's fields in order)."""
         return [float(getattr(g, f)) for f in type(g).model_fields]
 
-    def gain_array(self, gains: Sequence[Sequence[Gains]]) -> Array:
-        """(B, N, n_gains) from gains[b][i] (lane b, follower i)."""
-        return np.ascontiguousarray([[self.gain_row(g) for g in lane] for lane in gains], float)
+    def gain_array(self, gains: Sequence[Sequence[Gains]], bias: Array | None = None) -> Array:
+        """(B, N, n_gains) from gains[b][i] (lane b, follower i); a formation law's rows end
+        with its formation bias c_i (`formation_bias`, (N, m), zero when None)."""
+        rows = [[self.gain_row(g) for g in lane] for lane in gains]
+        G = np.asarray(rows, dtype=float).reshape(len(rows), len(rows[0]) if rows else 0, -1)
+        if self.formation:
+            c = np.zeros((G.shape[1], self.m)) if bias is None else np.asarray(bias, float)
+            G = np.concatenate([G, np.broadcast_to(c, (*G.shape[:2], self.m))], axis=2)
+        return np.ascontiguousarray(G)
 
     def n_state(self, gains: Sequence[Sequence[Gains]]) -> int:
         return 0
@@ -94,6 +101,19 @@ class Law:
     def reference_control(self, *arrays: Array) -> tuple[Array, Array]:
         """(u (B, N, m), new S) from the LAW arrays (env and out excluded)."""
         raise NotImplementedError
+
+
+def formation_bias(offsets: Array, a: Array, senders: Array, eoff: Array, b: Array, poff: Array
+                   ) -> Array:  # fmt: skip
+    """c_i = sum_j a_ij (q_diL - q_djL) + b_i q_diL, (N, m): the constant part of the formation
+    error (2-38), from follower i's own offset, its neighbours' and its in-edge weights (what
+    the seed encodes into agent i before control). offsets (N, m); a (E,), b (P,)."""
+    d = np.asarray(offsets, dtype=float)
+    r = receivers(eoff)
+    c = np.zeros_like(d)
+    np.add.at(c, r, a[:, None] * (d[r] - d[senders]))
+    np.add.at(c, receivers(poff), b[:, None] * d[receivers(poff)])
+    return c
 
 
 @numba.njit(LAW, cache=True)

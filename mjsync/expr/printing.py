@@ -187,4 +187,6 @@ def _str(x: sympy.Expr) -> str:
 
 
 def _lambdify(exprs: Sequence[sympy.Expr]) -> Callable[[np.ndarray], list[Any]]:
-    return sympy.lambdify(T, list(exprs), modules="numpy", printer=_NumPyPrinter, docstring_limit=0)
+    return sympy.lambdify(
+        T, list(exprs), modules="numpy", printer=_NumPyPrinter, docstring_limit=0, cse=True
+    )

@@ -4,7 +4,7 @@ numba checks a cached function against its own source file only, but the loop ke
 in helpers from other files (the intrinsics of `ffi`, the laws' shared sums in
 `controllers/base.py`): a change to one of those would leave stale machine code in use. So
 mjsync's compiled functions are cached under one key, a hash of every source file of the
-compiled packages (`loop`, `controllers`, `channels`) and of the numba, llvmlite and numpy
+compiled packages (`loop`, `controllers`, `channels`, `plants`) and of the numba, llvmlite and numpy
 versions: any change compiles them anew. The cache is the package's own
 `__pycache__/kernels-<key>/` when writable, else the user's cache folder, else the temp folder.
 
@@ -26,7 +26,7 @@ import numpy as np
 from numba.core.caching import CacheImpl, _CacheLocator
 
 PACKAGE = Path(__file__).resolve().parents[1]  # mjsync/
-COMPILED = ("loop", "controllers", "channels")
+COMPILED = ("loop", "controllers", "channels", "plants")
 
 
 def kernel_key() -> str:

@@ -134,10 +134,9 @@ class Disturbance(Hook):
         """(n, N, m) d of every agent at the first n control steps of the last `data` chunk
         (their first physics steps)."""
         rows = self._table[: n * self.n_sub : self.n_sub]
-        out = np.zeros((len(rows), len(self.cols), self.m))
-        for i, col in enumerate(self.cols):
-            if col >= 0:
-                out[:, i] = rows[:, col * self.m : (col + 1) * self.m]
+        cols = np.maximum(self.cols, 0)[:, None] * self.m + np.arange(self.m)  # (N, m)
+        out = rows[:, cols] if self.unique else np.zeros((len(rows), len(self.cols), self.m))
+        out[:, self.cols < 0] = 0.0
         return out
 
 

@@ -9,9 +9,10 @@ one model from that file (see `mjsync.world`).
 from __future__ import annotations
 
 from mjsync.plants.base import Plant
+from mjsync.plants.cybership2 import CyberShip2
 from mjsync.plants.two_link_arm import TwoLinkArm
 
-PLANTS: dict[str, Plant] = {p.kind: p for p in (TwoLinkArm(),)}
+PLANTS: dict[str, Plant] = {p.kind: p for p in (TwoLinkArm(), CyberShip2())}
 
 
 def get_plant(kind: str) -> Plant:

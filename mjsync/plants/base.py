@@ -58,6 +58,12 @@ class Plant(ABC):
     Params: ClassVar[type[PlantParams]]
     model_file: ClassVar[str]  # one agent's MJCF in models/
     spacing: ClassVar[float] = 2.0  # metres between agents' bases when laid out in a row
+    # every agent's coordinates in one earth-fixed frame (vehicles): all bases at the origin
+    shared_frame: ClassVar[bool] = False
+    hull_geoms: ClassVar[tuple[str, ...]] = ()  # geoms that collide when plant.contacts is on
+    # coordinates that are positions (m) and angles (rad), for the formation metrics
+    position_coords: ClassVar[tuple[int, ...]] = ()
+    angle_coords: ClassVar[tuple[int, ...]] = ()
 
     @property
     def m(self) -> int:

@@ -1,0 +1,196 @@
+"""Body-frame manoeuvring model of a marine craft (Fossen 2011, Ch. 6-7), shared by the ships
+and the AUV:
+
+    M nu' + C(nu) nu + D(nu) nu = tau                               (the seed's (2-39))
+
+with nu the craft's n body velocities, a subset `dofs` of (u, v, w, p, q, r) (surge, sway,
+heave, roll, pitch, yaw rates), M = M_RB + M_A (n, n) symmetric positive definite, C(nu) the
+Coriolis-centripetal matrix of M in Kirchhoff's form (Fossen 2011, Thm. 6.2, 6-43): with M
+embedded in 6 dofs, a1 = M11 nu1 + M12 nu2, a2 = M21 nu1 + M22 nu2,
+
+    C(nu) nu = [nu2 x a1,  nu1 x a1 + nu2 x a2]
+
+(for the 3-dof (u, v, r) of a ship this is the seed's C(nu) entry for entry), and D(nu) a sum
+of damping terms D_ij += coef |nu_k|^p (p = 0, 1) or coef nu_k^2 (p = 2).
+
+`Craft.row()` packs one craft for the compiled hooks; `body_acceleration` evaluates nu' from
+such a row. The earth-fixed kinematics (and so how MuJoCo's joints carry the craft) belong to
+each plant.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+
+DOF_NAMES = ("u", "v", "w", "p", "q", "r")
+
+
+@dataclass(frozen=True)
+class DampingTerm:
+    """D[i, j] += coef * |nu_k| ** power (power 0, 1) or coef * nu_k ** 2 (power 2); indices
+    into the craft's own nu."""
+
+    i: int
+    j: int
+    k: int
+    power: int
+    coef: float
+
+
+@dataclass(frozen=True)
+class Craft:
+    """M (n, n), the damping terms, and which of (u, v, w, p, q, r) the n velocities are."""
+
+    M: np.ndarray
+    damping: tuple[DampingTerm, ...]
+    dofs: tuple[int, ...]
+
+    @property
+    def n(self) -> int:
+        return len(self.dofs)
+
+    def damping_tensors(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """D0 (n, n), D1 (n, n, n), D2 (n, n, n): D(nu)_ij = D0_ij + sum_k D1_ijk |nu_k|
+        + sum_k D2_ijk nu_k^2."""
+        n = self.n
+        D = [np.zeros((n, n)), np.zeros((n, n, n)), np.zeros((n, n, n))]
+        for d in self.damping:
+            if d.power == 0:
+                D[0][d.i, d.j] += d.coef
+            else:
+                D[d.power][d.i, d.j, d.k] += d.coef
+        return D[0], D[1], D[2]
+
+    def row(self) -> np.ndarray:
+        """One craft packed for the compiled kernels: [n | dofs (n) | M^-1 (n*n) | M (n*n) |
+        D0 (n*n) | D1 (n**3) | D2 (n**3)], row-major."""
+        M = np.asarray(self.M, float)
+        parts = [np.linalg.inv(M), M, *self.damping_tensors()]
+        return np.concatenate([[float(self.n)], self.dofs, *[p.ravel() for p in parts]])
+
+    def inertia_row(self) -> np.ndarray:
+        """[M^-1 (n*n) | M (n*n)], row-major: what `planar_acceleration` reads."""
+        M = np.asarray(self.M, float)
+        return np.concatenate([np.linalg.inv(M).ravel(), M.ravel()])
+
+    # -- readable forms of the terms (tests, tools) ---------------------------------------
+    def coriolis_times(self, nu: np.ndarray) -> np.ndarray:
+        """C(nu) nu (n,) by Kirchhoff's form."""
+        M6 = np.zeros((6, 6))
+        idx = np.array(self.dofs)
+        M6[np.ix_(idx, idx)] = self.M
+        nu6 = np.zeros(6)
+        nu6[idx] = nu
+        a = M6 @ nu6
+        c = np.concatenate(
+            [np.cross(nu6[3:], a[:3]), np.cross(nu6[:3], a[:3]) + np.cross(nu6[3:], a[3:])]
+        )
+        return c[idx]
+
+    def damping_matrix(self, nu: np.ndarray) -> np.ndarray:
+        """D(nu) (n, n)."""
+        D = np.zeros((self.n, self.n))
+        for d in self.damping:
+            f = nu[d.k] ** 2 if d.power == 2 else abs(nu[d.k]) ** d.power
+            D[d.i, d.j] += d.coef * f
+        return D
+
+    def acceleration(self, nu: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """nu' = M^-1 (tau - C(nu) nu - D(nu) nu)."""
+        rhs = tau - self.coriolis_times(nu) - self.damping_matrix(nu) @ nu
+        return np.linalg.solve(self.M, rhs)
+
+
+# the scratch row of a hook's fdata for `body_acceleration`, 6 each: nu | tau | nu' | rhs |
+# a, nu embedded in 6 dofs | |nu| | nu^2
+NU, TAU, NUDOT, RHS, A6, V6, ABS, SQ = 0, 6, 12, 18, 24, 30, 36, 42
+SCRATCH = 48
+
+
+@numba.njit(cache=True, inline="always")
+def _layout(f, r, o):
+    """Offsets of a `Craft.row` at f[r, o:]: n, dofs, M^-1, M, D0, D1, D2."""
+    n = int(f[r, o])
+    dofs = o + 1
+    mi = dofs + n
+    mm = mi + n * n
+    d0 = mm + n * n
+    d1 = d0 + n * n
+    return n, dofs, mi, mm, d0, d1, d1 + n * n * n
+
+
+@numba.njit(cache=True, inline="always")
+def _damping(f, r, d0, d1, d2, n, i, j, x):
+    """D(nu)_ij for |nu_k| = x[0][k], nu_k^2 = x[1][k] (sequences of n)."""
+    d = f[r, d0 + i * n + j]
+    for k in range(n):
+        c = (i * n + j) * n + k
+        d += f[r, d1 + c] * x[0][k] + f[r, d2 + c] * x[1][k]
+    return d
+
+
+@numba.njit(cache=True)
+def body_acceleration(f, r, o, w):
+    """nu' of any craft (n <= 6) packed by `Craft.row` at f[r, o:]: nu, tau (n,) read from the
+    scratch row f[w] (at NU, TAU), nu' written at NUDOT. No allocation."""
+    n, dofs, mi, mm, d0, d1, d2 = _layout(f, r, o)
+    for d in range(6):
+        f[w, A6 + d] = 0.0
+        f[w, V6 + d] = 0.0
+    for i in range(n):  # a = M nu and nu, embedded into (u, v, w, p, q, r)
+        s = 0.0
+        for j in range(n):
+            s += f[r, mm + i * n + j] * f[w, NU + j]
+        d = int(f[r, dofs + i])
+        f[w, A6 + d] = s
+        f[w, V6 + d] = f[w, NU + i]
+    v = (f[w, V6], f[w, V6 + 1], f[w, V6 + 2], f[w, V6 + 3], f[w, V6 + 4], f[w, V6 + 5])
+    a = (f[w, A6], f[w, A6 + 1], f[w, A6 + 2], f[w, A6 + 3], f[w, A6 + 4], f[w, A6 + 5])
+    c6 = kirchhoff(v, a)
+    for j in range(n):
+        f[w, ABS + j] = abs(f[w, NU + j])
+        f[w, SQ + j] = f[w, NU + j] * f[w, NU + j]
+    absq = (f[w, ABS : ABS + n], f[w, SQ : SQ + n])
+    for i in range(n):
+        s = c6[int(f[r, dofs + i])]
+        for j in range(n):
+            s += _damping(f, r, d0, d1, d2, n, i, j, absq) * f[w, NU + j]
+        f[w, RHS + i] = f[w, TAU + i] - s
+    for i in range(n):
+        s = 0.0
+        for j in range(n):
+            s += f[r, mi + i * n + j] * f[w, RHS + j]
+        f[w, NUDOT + i] = s
+
+
+@numba.njit(cache=True, inline="always")
+def kirchhoff(v, a):
+    """C(nu) nu = [nu2 x a1, nu1 x a1 + nu2 x a2] for nu = v and a = M nu (6-tuples)."""
+    return (
+        v[4] * a[2] - v[5] * a[1],
+        v[5] * a[0] - v[3] * a[2],
+        v[3] * a[1] - v[4] * a[0],
+        v[1] * a[2] - v[2] * a[1] + v[4] * a[5] - v[5] * a[4],
+        v[2] * a[0] - v[0] * a[2] + v[5] * a[3] - v[3] * a[5],
+        v[0] * a[1] - v[1] * a[0] + v[3] * a[4] - v[4] * a[3],
+    )
+
+
+@numba.njit(cache=True, inline="always")
+def planar_acceleration(f, r, mi, nu0, nu1, nu2, h0, h1, h2):
+    """(nu0', nu1', nu2') = M^-1 (h - C(nu) nu) of a craft in (u, v, r) whose `Craft.inertia_row`
+    is at f[r, mi:], for h = tau - D(nu) nu (the plant evaluates its damping in closed form): in
+    local variables, as it runs at every physics step. Kirchhoff's form in the plane: with
+    a = M nu, C(nu) nu = (-r a_v, r a_u, u a_v - v a_u)."""
+    mm = mi + 9
+    au = f[r, mm] * nu0 + f[r, mm + 1] * nu1 + f[r, mm + 2] * nu2
+    av = f[r, mm + 3] * nu0 + f[r, mm + 4] * nu1 + f[r, mm + 5] * nu2
+    g0, g1, g2 = h0 + nu2 * av, h1 - nu2 * au, h2 - (nu0 * av - nu1 * au)
+    return (
+        f[r, mi] * g0 + f[r, mi + 1] * g1 + f[r, mi + 2] * g2,
+        f[r, mi + 3] * g0 + f[r, mi + 4] * g1 + f[r, mi + 5] * g2,
+        f[r, mi + 6] * g0 + f[r, mi + 7] * g1 + f[r, mi + 8] * g2,
+    )
