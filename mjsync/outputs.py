@@ -82,6 +82,9 @@ def write_recording(path: Path, runner: Runner, result: Result) -> None:
         ghosts.append(record.GhostTrack(name=name, model=gm, xpos=xpos, xquat=xquat))
     xpos, xquat = poses(world.model, fr.qpos)
     k = slice(None, None, runner.loaded.spec.record.every)
+    vehicles = {}
+    if world.plant.shared_frame:
+        vehicles = _vehicle_layers(runner, result, xpos)
     rec_in = record.RecordingInput(
         name=result.name,
         model=world.model,
@@ -98,5 +101,31 @@ def write_recording(path: Path, runner: Runner, result: Result) -> None:
         coord_names=result.coords,
         error=result.error[k],
         effort=result.u[k],
+        **vehicles,
     )
     record.write_recording(path, rec_in)
+
+
+def _vehicle_layers(runner: Runner, result: Result, xpos: np.ndarray) -> dict[str, Any]:
+    """Tracks, formation slots and leader paths of agents in one shared frame, in the plane of
+    the plant's first two position coordinates."""
+    world, plant, fr = runner.world, runner.world.plant, result.frames
+    assert fr is not None
+    pos = list(plant.position_coords[:2])
+    roots = [s.body_ids[0] for s in world.agents]
+    slots = np.zeros((len(fr.t), len(roots), 3))
+    slots[..., :2] = fr.q_leaders[:, :1, pos] + result.offsets[None, :, pos]
+    T = runner.loaded.spec.time.duration
+    t = np.linspace(0.0, T, max(2, int(10 * T) + 1))
+    paths = {}
+    for name, traj in runner.loaded.leaders.items():
+        p = np.zeros((len(t), 3))
+        p[:, :2] = traj.sample(t)[0][:, pos]
+        paths[name] = p
+    formation = bool(np.any(result.offsets))
+    return {
+        "tracks": xpos[:, roots],
+        "slots": slots if formation else None,
+        "leader_paths": paths,
+        "error_label": "formation error" if formation else "tracking error",
+    }

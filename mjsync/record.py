@@ -62,6 +62,8 @@ import pyarrow as pa
 import rerun as rr
 import rerun.blueprint as rrb
 
+from mjsync import record_vehicles
+
 __all__ = [
     "AgentTrack",
     "GhostTrack",
@@ -100,6 +102,7 @@ _FOV_Y = np.deg2rad(55.0)
 _VIEW_ASPECT = 1.0
 _FRAME_MARGIN = 1.0
 _EYE_DIR = np.array([0.2, -1.0, 1.1])
+_TOP_DIR = np.array([0.0, -0.12, 1.0])  # nearly straight down (an orbit eye needs a tilt)
 _GEOM_PAD = 0.08  # metres added around body origins (geoms stick out of them)
 
 
@@ -135,6 +138,13 @@ class RecordingInput:
     effort: np.ndarray  # (N, n_agents, m) control effort u_i
     # optional: entity path -> (N, k) more time series (e.g. "delay/f1"), under plots/<path>
     extra_series: dict[str, np.ndarray] = field(default_factory=dict)
+    # agents that move in one shared frame (ships): their origins at the frame times (F, n, 3),
+    # drawn with moving edges, labels and trails instead of the static network at the bases
+    # (mjsync.record_vehicles); their desired places (F, n, 3) and the leaders' paths (K, 3)
+    tracks: np.ndarray | None = None
+    slots: np.ndarray | None = None
+    leader_paths: dict[str, np.ndarray] = field(default_factory=dict)
+    error_label: str = "tracking error"  # the error view's title ("formation error")
 
 
 # --------------------------------------------------------------------------------------------
@@ -482,12 +492,14 @@ def _scene_bounds(rec_in: RecordingInput) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _eye(rec_in: RecordingInput) -> rrb.EyeControls3D:
-    """An orbit eye that looks at the centre of the scene box from ``_EYE_DIR``, as close as
-    possible while every corner of the box stays inside the field of view."""
+    """An orbit eye that looks at the centre of the scene box from ``_EYE_DIR`` (from above,
+    ``_TOP_DIR``, for agents moving in a shared frame), as close as possible while every corner
+    of the box stays inside the field of view."""
     lo, hi = _scene_bounds(rec_in)
     lo, hi = lo - _GEOM_PAD, hi + _GEOM_PAD
     centre = (lo + hi) / 2.0
-    back = _EYE_DIR / np.linalg.norm(_EYE_DIR)  # from the centre towards the eye
+    view = _EYE_DIR if rec_in.tracks is None else _TOP_DIR
+    back = view / np.linalg.norm(view)  # from the centre towards the eye
     up = np.array([0.0, 0.0, 1.0])
     right = np.cross(-back, up)
     right /= np.linalg.norm(right)
@@ -516,7 +528,7 @@ def _eye(rec_in: RecordingInput) -> rrb.EyeControls3D:
 def blueprint(rec_in: RecordingInput) -> rrb.Blueprint:
     """Default layout: 3D view framing all agents | tracking error over control effort."""
     plots: list[rrb.TimeSeriesView] = [
-        rrb.TimeSeriesView(origin="plots/error", name="tracking error"),
+        rrb.TimeSeriesView(origin="plots/error", name=rec_in.error_label),
         rrb.TimeSeriesView(origin="plots/effort", name="control effort"),
     ]
     if rec_in.extra_series:
@@ -641,8 +653,11 @@ def write_recording(path: Path, rec_in: RecordingInput) -> None:
         )
         poses.send(rec)
     geoms.emit(static)
-    _network(static, rec_in)
+    if rec_in.tracks is None:
+        _network(static, rec_in)
     static.send(rec)
+    if rec_in.tracks is not None:
+        record_vehicles.send(rec, rec_in, _PALETTE)
 
     rec.send_blueprint(blueprint(rec_in), make_active=False, make_default=True)
     rec.flush()

@@ -51,4 +51,4 @@ checks:
   # and both get there at t = 0.49 s: their origins pass 0.10 m apart and the hulls overlap for
   # 0.23 s (799 contact-steps). The seed's ships are points. With plant.contacts: true they
   # collide instead (ch2_formation_ships_contacts.yaml).
-record: {rate_hz: 50}
+record: {rate_hz: 50, every: 10}                # series at 100 Hz (metrics use every step)
