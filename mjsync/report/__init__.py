@@ -4,7 +4,9 @@ write its comparison with the seed: `OUT/<chapter>.md` and the figures under `OU
     analysis.py  the numbers (chattering, residual error, settling, rankings): plain functions
     sweeps.py    what a gain sweep's folder says so far (read only)
     plots.py     stacked-panel figures (matplotlib, Agg, headless)
+    text.py      numbers, tables, paths and the commit as the reports print them
     ch2.py       Chapter 2, Sec. 2.4: Table 2-2 and Figs. 2-2 .. 2-5
+    ships.py     Chapter 2, Sec. 2.5.2: Figs. 2-7, 2-8 and the ships' metrics
 
 A chapter is an entry of `CHAPTERS`: its name, a title and the module whose
 `build(out, sweeps) -> Built` writes it. A later chapter adds a module and one entry; the
@@ -44,6 +46,12 @@ CHAPTERS: dict[str, Chapter] = {
             "Chapter 2, Sec. 2.4: decentralized RISE vs. NN-adaptive [1] and sliding mode "
             "[2, Sec. IV] (Table 2-2, Figs. 2-2 to 2-5)",
             "mjsync.report.ch2",
+        ),
+        Chapter(
+            "ships",
+            "Chapter 2, Sec. 2.5.2: formation control of four CyberShip II under decentralized "
+            "RISE (Figs. 2-7, 2-8)",
+            "mjsync.report.ships",
         ),
     )
 }

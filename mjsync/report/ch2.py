@@ -11,7 +11,6 @@ and `OUT/ch2/fig2-{2,3,4,5}.png` (`render_markdown`, `write_figures`).
 from __future__ import annotations
 
 import math
-import subprocess
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -27,6 +26,7 @@ from mjsync.report import Built
 from mjsync.report import analysis as an
 from mjsync.report.plots import Panel, panel_figure
 from mjsync.report.sweeps import SweepStatus, describe, gains_match, read_sweep_status
+from mjsync.report.text import fmt, git_commit, md_table, shown
 from mjsync.runner import Result
 from mjsync.scenario import Loaded, load
 
@@ -58,19 +58,6 @@ METHODS: tuple[Method, ...] = (
            hand="ch2_sync_rise", sweep="ch2_rise", seed_max_u="73.4", seed_J="0.0863"),
 )  # fmt: skip
 BY_KEY = {m.key: m for m in METHODS}
-
-
-def fmt(v: Any, digits: int = 4) -> str:
-    """A number as the report prints it: `digits` significant digits, lists bracketed."""
-    if isinstance(v, list | tuple | np.ndarray):
-        return "[" + ", ".join(fmt(x, digits) for x in v) + "]"
-    if v is None or (isinstance(v, float) and math.isnan(v)):
-        return "n/a"
-    if isinstance(v, bool | int):
-        return str(v)
-    if isinstance(v, float | np.floating):
-        return f"{float(v):.{digits}g}"
-    return str(v)
 
 
 def pct(v: Any) -> str:
@@ -301,37 +288,6 @@ def seed_claims(numbers: Mapping[str, MethodNumbers]) -> list[Claim]:
 
 
 # ------------------------------------------------------------------------- provenance
-def git_commit(root: Path) -> tuple[str | None, bool]:
-    """(HEAD's hash, whether tracked files have uncommitted changes); (None, False) outside a
-    git checkout or without git."""
-    try:
-        head = subprocess.run(
-            ["git", "-C", str(root), "rev-parse", "HEAD"],
-            capture_output=True,
-            text=True,
-            timeout=10,
-        )
-        if head.returncode != 0:
-            return None, False
-        st = subprocess.run(
-            ["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
-            capture_output=True,
-            text=True,
-            timeout=10,
-        )
-        return head.stdout.strip(), bool(st.stdout.strip())
-    except (OSError, subprocess.SubprocessError):
-        return None, False
-
-
-def _shown(path: Path) -> str:
-    """A path relative to the working directory when it is below it."""
-    try:
-        return str(path.resolve().relative_to(Path.cwd().resolve()))
-    except ValueError:
-        return str(path)
-
-
 def gains_of(loaded: Loaded) -> dict[str, Any] | dict[str, dict[str, Any]]:
     """The effective gains (defaults included): one mapping when every follower has the same,
     else one per follower."""
@@ -398,12 +354,6 @@ def write_figures(runs: Sequence[MethodRun], folder: Path) -> list[Path]:
 
 
 # ------------------------------------------------------------------------- markdown
-def _md_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> list[str]:
-    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    out += ["| " + " | ".join(r) + " |" for r in rows]
-    return out
-
-
 def _order(keys: Sequence[str], values: Mapping[str, str]) -> str:
     return " < ".join(f"{BY_KEY[k].ref} ({values[k]})" for k in keys)
 
@@ -441,7 +391,7 @@ def sweep_rows(runs: Sequence[MethodRun], statuses: Mapping[str, SweepStatus]) -
         rows.append(
             [
                 f"{m.ref} {m.label}",
-                f"`{_shown(s.folder)}`",
+                f"`{shown(s.folder)}`",
                 state,
                 _feasible_text(s),
                 _best_text(s),
@@ -455,9 +405,7 @@ OTHER_HEADER = ["sweep folder", "samples run / budget", "feasible", "best J (sam
 
 
 def other_rows(others: Sequence[SweepStatus]) -> list[list[str]]:
-    return [
-        [f"`{_shown(s.folder)}`", describe(s), _feasible_text(s), _best_text(s)] for s in others
-    ]
+    return [[f"`{shown(s.folder)}`", describe(s), _feasible_text(s), _best_text(s)] for s in others]
 
 
 def other_sweeps(sweeps: Path) -> list[SweepStatus]:
@@ -555,7 +503,7 @@ def render_markdown(
     for r in runs:
         m = r.method
         lines.append(
-            f"| {m.panel} | {m.ref} {m.label} | `{_shown(r.loaded.file)}` | "
+            f"| {m.panel} | {m.ref} {m.label} | `{shown(r.loaded.file)}` | "
             f"`{r.loaded.spec.controller.type}` | {_gains_text(gains_of(r.loaded))} |"
         )
     diverged = [(r.method, numbers[r.method.key].diverged) for r in runs]
@@ -569,7 +517,7 @@ def render_markdown(
         "final error is max_i ‖q_L − q_i‖ over the last second.",
         "",
     ]
-    lines += _md_table(TABLE_HEADER, table_rows(numbers))
+    lines += md_table(TABLE_HEADER, table_rows(numbers))
     lines += ["", "Rankings (least first):", ""]
     for rk in rankings(numbers):
         if rk.metric == "J":
@@ -615,13 +563,13 @@ def render_markdown(
         "scenarios Table 2-2 runs.",
         "",
     ]
-    lines += _md_table(HAND_HEADER, hand_rows(runs, numbers, hand))
+    lines += md_table(HAND_HEADER, hand_rows(runs, numbers, hand))
     lines += [
         "",
         "## Gain sweeps (the seed's 10,000-sample protocol)",
         "",
     ]
-    lines += _md_table(SWEEP_HEADER, sweep_rows(runs, statuses))
+    lines += md_table(SWEEP_HEADER, sweep_rows(runs, statuses))
     if others:
         lines += [
             "",
@@ -629,7 +577,7 @@ def render_markdown(
             "files and folders say what they are):",
             "",
         ]
-        lines += _md_table(OTHER_HEADER, other_rows(others))
+        lines += md_table(OTHER_HEADER, other_rows(others))
     lines += ["", "## Figures", ""]
     for (stem, caption, _, _), rel in zip(FIGURES, figures, strict=True):
         lines += [
@@ -712,7 +660,7 @@ def reading_paragraphs(numbers: Mapping[str, MethodNumbers]) -> list[str]:
         f"[{r0:g}, {r1:g}] s.",
         "",
     ]
-    lines += _md_table(head, reading_rows(numbers))
+    lines += md_table(head, reading_rows(numbers))
     lines += [
         "",
         f"*Errors (Figs. 2-2, 2-3).* From an initial error of "

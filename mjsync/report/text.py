@@ -1,0 +1,62 @@
+"""Text helpers shared by the chapters' reports: numbers as printed, markdown tables, paths
+as shown, and the commit a report was written at."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+
+def fmt(v: Any, digits: int = 4) -> str:
+    """A number as the report prints it: `digits` significant digits, lists bracketed."""
+    if isinstance(v, list | tuple | np.ndarray):
+        return "[" + ", ".join(fmt(x, digits) for x in v) + "]"
+    if v is None or (isinstance(v, float) and math.isnan(v)):
+        return "n/a"
+    if isinstance(v, bool | int):
+        return str(v)
+    if isinstance(v, float | np.floating):
+        return f"{float(v):.{digits}g}"
+    return str(v)
+
+
+def git_commit(root: Path) -> tuple[str | None, bool]:
+    """(HEAD's hash, whether tracked files have uncommitted changes); (None, False) outside a
+    git checkout or without git."""
+    try:
+        head = subprocess.run(
+            ["git", "-C", str(root), "rev-parse", "HEAD"],
+            capture_output=True,
+            text=True,
+            timeout=10,
+        )
+        if head.returncode != 0:
+            return None, False
+        st = subprocess.run(
+            ["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
+            capture_output=True,
+            text=True,
+            timeout=10,
+        )
+        return head.stdout.strip(), bool(st.stdout.strip())
+    except (OSError, subprocess.SubprocessError):
+        return None, False
+
+
+def shown(path: Path) -> str:
+    """A path relative to the working directory when it is below it."""
+    try:
+        return str(path.resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(path)
+
+
+def md_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> list[str]:
+    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    out += ["| " + " | ".join(r) + " |" for r in rows]
+    return out
