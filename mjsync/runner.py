@@ -315,12 +315,15 @@ class Runner:
     def _hooks_of(self, stage: str) -> list[Hook]:
         return [h for h in self.hooks if h.stage == stage]
 
-    def leader_rows(self, t: np.ndarray) -> np.ndarray:
-        """(len(t), n_leaders, 3m): [q_L | q_L' | q_L''] of every leader at times t."""
-        out = np.empty((len(t), len(self.loaded.leaders), 3 * self.m))
+    def leader_rows(self, t: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        """(len(t), n_leaders, 3m): [q_L | q_L' | q_L''] of every leader at times t (into
+        `out`, C-contiguous, when given)."""
+        m = self.m
+        if out is None:
+            out = np.empty((len(t), len(self.loaded.leaders), 3 * m))
         for li, traj in enumerate(self.loaded.leaders.values()):
-            q, qd, qdd = traj.sample(t)
-            out[:, li] = np.concatenate([q, qd, qdd], axis=1)
+            for j, part in enumerate(traj.sample(t)):
+                out[:, li, j * m : (j + 1) * m] = part
         return out
 
     def _keep(self, keep: np.ndarray) -> None:
@@ -379,10 +382,21 @@ class Runner:
         rec = Rec(T, Q, QD, U, frame_idx, frames, steps, stop, np.zeros(B, dtype=np.bool_))
         timing = (L.spec.time.dt, self.dt_control, L.spec.time.control_every)
 
+        compiled: list[Any] = []  # the kernel's compiled entry point, once typed
+
         def chunk_of(k0: int, k1: int, lead: np.ndarray) -> int:
-            """Control steps k0..k1-1 in the kernel; the next k (earlier if a lane stopped)."""
-            return K.run_chunk(k0, k1, timing, self._sim, self._net, self._law,
-                               self._chans(k1 - k0), self._hooks(k0, k1), rec, lead)  # fmt: skip
+            """Control steps k0..k1-1 in the kernel; the next k (earlier if a lane stopped).
+            The first call types the arguments (numba's dispatcher: ~2 ms for these nested
+            tuples); later calls go to the compiled function directly, their types being the
+            same by construction (same tuples, arrays of the same kinds)."""
+            args = (k0, k1, timing, self._sim, self._net, self._law, self._chans(k1 - k0),
+                    self._hooks(k0, k1), rec, lead)  # fmt: skip
+            if not compiled:
+                out = K.run_chunk(*args)
+                sig = tuple(K.run_chunk.typeof_pyval(a) for a in args)
+                compiled.append(K.run_chunk.overloads[sig].entry_point)
+                return out
+            return compiled[0](*args)
 
         per_step = 8 * (L.spec.time.control_every * N * m + 3 * nL * m + 1)
         chunk = max(1, min(MAX_CHUNK, CHUNK_BYTES // per_step))
@@ -391,13 +405,14 @@ class Runner:
         aborted: list[str | None] = [None] * B
         stages = {1: self._hooks_of("after_control"), 2: self._hooks_of("after_step")}
         k = 0
+        lead_buf = _touched((min(n, chunk), nL, 3 * m))
         with _compiled_calls():  # load (or compile, once) the kernel: not the loop's time
             chunk_of(0, 0, self.leader_rows(np.zeros(0)))
         t0 = time.perf_counter()
         with _compiled_calls() as calls:
             while k < n and len(self._sim.lane_id):
                 k1 = min(n, k + chunk)
-                lead = self.leader_rows(np.arange(k, k1) * self.dt_control)
+                lead = self.leader_rows(np.arange(k, k1) * self.dt_control, lead_buf[: k1 - k])
                 k_next = chunk_of(k, k1, lead)
                 calls.check()
                 self.fol_channels.used(k_next - k)
@@ -406,7 +421,7 @@ class Runner:
                     lead[: k_next - k, :, :m],
                     lead[: k_next - k, :, m : 2 * m],
                 )
-                D[k:k_next] = self.disturbance.at_control_steps(k_next - k)
+                self.disturbance.at_control_steps(k_next - k, D[k:k_next])
                 ids = self._sim.lane_id
                 hit = stop[ids, 0] >= 0
                 for lid in ids[hit]:

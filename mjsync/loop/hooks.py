@@ -117,6 +117,7 @@ class Disturbance(Hook):
                 self.unique.append(e)
             cols.append(seen[key])
         self.cols = np.array(cols, dtype=np.int64)
+        self.groups = _groups(self.cols)
         self.idata = np.concatenate([dadr.reshape(-1).astype(np.int64), self.cols])
 
     def table(self, k0: int, k1: int) -> np.ndarray:
@@ -130,14 +131,23 @@ class Disturbance(Hook):
         self._table = self.table(k0, k1)
         return self._table, self.idata
 
-    def at_control_steps(self, n: int) -> np.ndarray:
-        """(n, N, m) d of every agent at the first n control steps of the last `data` chunk
-        (their first physics steps)."""
+    def at_control_steps(self, n: int, out: np.ndarray) -> None:
+        """d of every agent at the first n control steps of the last `data` chunk (their first
+        physics steps) into out (n, N, m)."""
         rows = self._table[: n * self.n_sub : self.n_sub]
-        cols = np.maximum(self.cols, 0)[:, None] * self.m + np.arange(self.m)  # (N, m)
-        out = rows[:, cols] if self.unique else np.zeros((len(rows), len(self.cols), self.m))
-        out[:, self.cols < 0] = 0.0
-        return out
+        for u, agents in self.groups:
+            out[:, agents] = rows[:, None, u * self.m : (u + 1) * self.m] if u >= 0 else 0.0
+
+
+def _groups(cols: np.ndarray) -> list[tuple[int, slice | np.ndarray]]:
+    """(column, its agents) for every column of a disturbance table and -1 (no disturbance):
+    the agents as a slice when they are consecutive (numpy copies those fastest)."""
+    out: list[tuple[int, slice | np.ndarray]] = []
+    for u in np.unique(cols):
+        idx = np.flatnonzero(cols == u)
+        consecutive = bool(np.all(np.diff(idx) == 1))
+        out.append((int(u), slice(int(idx[0]), int(idx[-1]) + 1) if consecutive else idx))
+    return out
 
 
 # -------------------------------------------------------------------------- divergence
