@@ -369,7 +369,6 @@ class Runner:
         # touch of each page inside the loop cost 0.7 us per control step for 32 ships
         T = _touched(n)
         Q, QD, U = _touched((n, B, N, m)), _touched((n, B, N, m)), _touched((n, B, N, m))
-        D = _touched((n, N, m))
         QL, QDL = _touched((n, nL, m)), _touched((n, nL, m))
         frame_idx = (
             frame_schedule(n, self.dt_control, L.spec.record.rate_hz)
@@ -421,7 +420,6 @@ class Runner:
                     lead[: k_next - k, :, :m],
                     lead[: k_next - k, :, m : 2 * m],
                 )
-                self.disturbance.at_control_steps(k_next - k, D[k:k_next])
                 ids = self._sim.lane_id
                 hit = stop[ids, 0] >= 0
                 for lid in ids[hit]:
@@ -442,6 +440,7 @@ class Runner:
                     self._keep(~hit)
                 k = k_next
         loop_time = time.perf_counter() - t0
+        D = self.disturbance.at_control_steps(int(done.max()))
         fr = None
         if record_frames and len(frames):
             ks = np.flatnonzero((frame_idx >= 0) & (np.arange(n) < done[0]))

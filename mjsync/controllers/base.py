@@ -169,6 +169,23 @@ def consensus_at(bb, i, c, x, xo, inbox, a, eoff, lead, lo, b, poff):
 
 
 @numba.njit(cache=True, inline="always")
+def consensus_pair_at(bb, i, c, x, inbox, a, eoff, lead, b, poff, m):
+    """(consensus_at of field c, of field m + c) in one pass over the edges: e1 and e1' of
+    (2-5) for entry c; each sum adds the same terms in the same order as consensus_at."""
+    own, own_d = x[bb, i, c], x[bb, i, m + c]
+    s, sd = 0.0, 0.0
+    for e in range(eoff[i], eoff[i + 1]):
+        w = a[bb, e]
+        s += w * (inbox[bb, e, c] - own)
+        sd += w * (inbox[bb, e, m + c] - own_d)
+    for p in range(poff[i], poff[i + 1]):
+        w = b[bb, p]
+        s += w * (lead[bb, p, c] - own)
+        sd += w * (lead[bb, p, m + c] - own_d)
+    return s, sd
+
+
+@numba.njit(cache=True, inline="always")
 def neighbour_sum_at(bb, i, own, fo, inbox, a, eoff):
     """neighbour_sum() entry for lane bb, follower i, published field index fo."""
     s = 0.0

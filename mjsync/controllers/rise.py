@@ -36,7 +36,7 @@ from mjsync.controllers.base import (
     Gains,
     Law,
     consensus,
-    consensus_at,
+    consensus_pair_at,
     neighbour_sum,
     neighbour_sum_at,
     sign,
@@ -63,9 +63,8 @@ def rise_publish(t, dt, X, inbox, inbox_t, a, eoff, lead, lead_t, b, poff, G, S,
         for i in range(X.shape[1]):
             alpha1, chi = G[bb, i, m], G[bb, i, m + 2]
             for c in range(m):
-                e1 = consensus_at(bb, i, c, X, 0, inbox, a, eoff, lead, 0, b, poff)
+                e1, e1d = consensus_pair_at(bb, i, c, X, inbox, a, eoff, lead, b, poff, m)
                 e1 = e1 + G[bb, i, m + 3 + c]  # (2-38)
-                e1d = consensus_at(bb, i, c, X, m, inbox, a, eoff, lead, m, b, poff)
                 e2 = e1d + alpha1 * e1
                 S[bb, i, 2 * m + c] = e2
                 out[bb, i, 2 * m + c] = chi * sign(e2)

@@ -128,15 +128,20 @@ class Disturbance(Hook):
         return np.ascontiguousarray(np.concatenate([e.evaluate(t) for e in self.unique], axis=1))
 
     def data(self, k0: int, k1: int) -> tuple[np.ndarray, np.ndarray]:
-        self._table = self.table(k0, k1)
-        return self._table, self.idata
+        return self.table(k0, k1), self.idata
 
-    def at_control_steps(self, n: int, out: np.ndarray) -> None:
-        """d of every agent at the first n control steps of the last `data` chunk (their first
-        physics steps) into out (n, N, m)."""
-        rows = self._table[: n * self.n_sub : self.n_sub]
+    def at_control_steps(self, n: int) -> np.ndarray:
+        """(n, N, m) d of every agent at control steps 0..n-1 (their first physics steps, the
+        times the loop's tables give them)."""
+        out = np.zeros((n, len(self.cols), self.m))
+        if not self.unique:
+            return out
+        t = np.arange(n) * self.n_sub * self.dt
+        table = np.concatenate([e.evaluate(t) for e in self.unique], axis=1)
         for u, agents in self.groups:
-            out[:, agents] = rows[:, None, u * self.m : (u + 1) * self.m] if u >= 0 else 0.0
+            if u >= 0:
+                out[:, agents] = table[:, None, u * self.m : (u + 1) * self.m]
+        return out
 
 
 def _groups(cols: np.ndarray) -> list[tuple[int, slice | np.ndarray]]:
