@@ -28,9 +28,9 @@ class _Compiled:
     __slots__ = ("blocks", "fn", "n")
 
     def __init__(self, exprs: Sequence[sympy.Expr], blocks: int = 1) -> None:
-        self.fn = _lambdify(exprs)
-        self.blocks = blocks
         self.n = len(exprs) // blocks
+        self.fn = _lambdify(exprs, keep=self.n)
+        self.blocks = blocks
 
     def __call__(self, t: np.ndarray, texts: Sequence[str]) -> np.ndarray:
         out = np.empty((self.blocks, t.shape[0], self.n))

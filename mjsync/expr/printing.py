@@ -186,7 +186,20 @@ def _str(x: sympy.Expr) -> str:
     return _StrPrinter().doprint(x)
 
 
-def _lambdify(exprs: Sequence[sympy.Expr]) -> Callable[[np.ndarray], list[Any]]:
+def _lambdify(
+    exprs: Sequence[sympy.Expr], keep: int | None = None
+) -> Callable[[np.ndarray], list[Any]]:
+    """numpy code for exprs; the ones from `keep` on (derivatives) share their common
+    subexpressions (sympy.cse), the first `keep` (values) are printed as they are, so that a
+    value computed with its derivatives has the bits of the value computed alone."""
+    keep = len(exprs) if keep is None else keep
+
+    def cse(es: Sequence[sympy.Expr]) -> tuple[list[Any], list[sympy.Expr]]:
+        if keep >= len(es):
+            return [], list(es)
+        reps, reduced = sympy.cse(list(es[keep:]))
+        return reps, [*es[:keep], *reduced]
+
     return sympy.lambdify(
-        T, list(exprs), modules="numpy", printer=_NumPyPrinter, docstring_limit=0, cse=True
+        T, list(exprs), modules="numpy", printer=_NumPyPrinter, docstring_limit=0, cse=cse
     )
