@@ -107,21 +107,16 @@ def write_recording(path: Path, runner: Runner, result: Result) -> None:
 
 
 def _vehicle_layers(runner: Runner, result: Result, xpos: np.ndarray) -> dict[str, Any]:
-    """Tracks, formation slots and leader paths of agents in one shared frame, in the plane of
-    the plant's first two position coordinates."""
+    """Tracks, formation slots and leader paths of agents in one shared frame, placed in
+    MuJoCo's world by the plant (`Plant.world_position`)."""
     world, plant, fr = runner.world, runner.world.plant, result.frames
     assert fr is not None
-    pos = list(plant.position_coords[:2])
     roots = [s.body_ids[0] for s in world.agents]
-    slots = np.zeros((len(fr.t), len(roots), 3))
-    slots[..., :2] = fr.q_leaders[:, :1, pos] + result.offsets[None, :, pos]
+    slots = plant.world_position(fr.q_leaders[:, :1, :] + result.offsets[None])
     T = runner.loaded.spec.time.duration
     t = np.linspace(0.0, T, max(2, int(10 * T) + 1))
-    paths = {}
-    for name, traj in runner.loaded.leaders.items():
-        p = np.zeros((len(t), 3))
-        p[:, :2] = traj.sample(t)[0][:, pos]
-        paths[name] = p
+    paths = {name: plant.world_position(traj.sample(t)[0]) for name, traj in
+             runner.loaded.leaders.items()}  # fmt: skip
     formation = bool(np.any(result.offsets))
     return {
         "tracks": xpos[:, roots],

@@ -246,6 +246,8 @@ class World:
         world.modelname = loaded.spec.name
         world.option.timestep = spec_t.dt
         world.option.integrator = INTEGRATORS[spec_t.integrator]
+        if not plant.gravity:
+            world.option.gravity = [0.0, 0.0, 0.0]
         if loaded.spec.plant.contacts:
             set_contacts(world, plant, names, True)
         if plant.shared_frame:

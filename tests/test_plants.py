@@ -3,6 +3,8 @@ exactly as the plant's `read` and `actuate` say (suite_test style: every registe
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 import yaml
@@ -14,7 +16,11 @@ from mjsync.scenario import load
 from tests.conftest import DEFAULT, SHORT, deep_update
 
 # a scenario per plant kind (the Chapter 2 network for the arm)
-SCENARIOS = {"two_link_arm": DEFAULT, "cybership2": scenarios_dir() / "ch2_formation_ships.yaml"}
+SCENARIOS = {
+    "two_link_arm": DEFAULT,
+    "cybership2": scenarios_dir() / "ch2_formation_ships.yaml",
+    "remus100": Path(__file__).parent / "data" / "auv_rise.yaml",  # until Chapter 3's scenario
+}
 
 
 def test_every_plant_has_a_scenario() -> None:

@@ -45,6 +45,8 @@ def reference_model(loaded: Any) -> mujoco.MjModel:
     world.modelname = loaded.spec.name
     world.option.timestep = loaded.spec.time.dt
     world.option.integrator = INTEGRATORS[loaded.spec.time.integrator]
+    if not plant.gravity:
+        world.option.gravity = [0.0, 0.0, 0.0]
     if plant.shared_frame:
         _ground(world, shared_extent(loaded) + plant.spacing)
         bases = [np.zeros(3)] * len(names)

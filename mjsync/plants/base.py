@@ -60,6 +60,7 @@ class Plant(ABC):
     spacing: ClassVar[float] = 2.0  # metres between agents' bases when laid out in a row
     # every agent's coordinates in one earth-fixed frame (vehicles): all bases at the origin
     shared_frame: ClassVar[bool] = False
+    gravity: ClassVar[bool] = True  # False: MuJoCo's gravity off (the plant's hook models it)
     hull_geoms: ClassVar[tuple[str, ...]] = ()  # geoms that collide when plant.contacts is on
     # coordinates that are positions (m) and angles (rad), for the formation metrics
     position_coords: ClassVar[tuple[int, ...]] = ()
@@ -101,6 +102,16 @@ class Plant(ABC):
     def hooks(self, world: World) -> list[Hook]:
         """Plant-side forces applied before every physics step; none for a rigid arm."""
         return []
+
+    def world_position(self, q: np.ndarray) -> np.ndarray:
+        """(..., 3) MuJoCo world position of the origin of an agent at coordinates q (..., m) of
+        a shared-frame plant (default: its first position coordinates as x, y, z, missing
+        ones 0)."""
+        q = np.asarray(q, dtype=float)
+        out = np.zeros((*q.shape[:-1], 3))
+        for k, c in enumerate(self.position_coords[:3]):
+            out[..., k] = q[..., c]
+        return out
 
     def initial_qpos(self, q0: np.ndarray) -> np.ndarray:
         """qpos entries of this agent's joints for generalized coordinates q0."""
