@@ -5,7 +5,9 @@ q_L(t) = [2 sin 2t, cos 3t]. A scenario gives such a leader as one expression in
 generalized coordinate (see :mod:`mjsync.expr`), e.g. ``["2*sin(2*t)", "cos(3*t)"]``. The
 seed's Assumption 2.4 needs q_L in C^2 with bounded derivatives, and the controllers use
 q_L, q_L' and q_L'' (the leader broadcasts {"q", "qd", "qdd"}), so the derivatives are exact
-symbolic ones, built once when the trajectory is made, never finite differences.
+symbolic ones, built once when the trajectory is made, never finite differences. A leader
+may also be given by its start and acceleration (Sec. 3.4): `mjsync.expr.integrate` turns
+that into q_L(t) in closed form.
 (``abs``, ``min``, ``max``, ``step`` and ``where`` are accepted by the expression language but
 make q_L only piecewise smooth; its derivatives are then taken piecewise, ignoring the jumps.)
 """

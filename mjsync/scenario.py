@@ -23,6 +23,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 from mjsync.channels import AnyChannelSpec, ChannelSpec
 from mjsync.controllers import CONTROLLERS, Gains
 from mjsync.expr import ExprError, VectorExpr
+from mjsync.expr.integrate import from_acceleration
 from mjsync.graph import Graph, GraphError, generate
 from mjsync.leaders import ExprTrajectory
 from mjsync.plants import PLANTS, Plant
@@ -122,7 +123,12 @@ class AgentsGenerator(Strict):
 
 
 class TrajectorySpec(Strict):
-    expr: list[Expr] = Field(min_length=1, description="one expression in t per coordinate")
+    """q_L(t) as expressions, or from its start and an acceleration (integrated exactly)."""
+
+    expr: list[Expr] | None = Field(None, min_length=1, description="q_L(t) per coordinate")
+    acceleration: list[Expr] | None = Field(None, min_length=1, description="q_L''(t)")
+    q0: list[float] | None = Field(None, description="q_L(0) with `acceleration` (zeros)")
+    qd0: list[float] | None = Field(None, description="q_L'(0) with `acceleration` (zeros)")
 
 
 class LeaderSpec(Strict):
@@ -381,6 +387,31 @@ def _vector(file: Path, path: str, texts: list[Expr], m: int) -> VectorExpr:
         raise ScenarioError(file, path, str(e)) from None
 
 
+def _trajectory(file: Path, path: str, tr: TrajectorySpec, m: int) -> ExprTrajectory:
+    """A leader's trajectory: its expressions, or its start and acceleration integrated."""
+    if (tr.expr is None) == (tr.acceleration is None):
+        raise ScenarioError(file, path, "give either expr or acceleration (with q0, qd0)")
+    if tr.expr is not None:
+        for key in ("q0", "qd0"):
+            if getattr(tr, key) is not None:
+                raise ScenarioError(file, f"{path}.{key}", "only with acceleration")
+        return ExprTrajectory(_vector(file, f"{path}.expr", tr.expr, m))
+    acc = _vector(file, f"{path}.acceleration", tr.acceleration, m)
+    starts = []
+    for key in ("q0", "qd0"):
+        val = getattr(tr, key)
+        if val is not None and (len(val) != m or not all(math.isfinite(v) for v in val)):
+            raise ScenarioError(file, f"{path}.{key}", f"needs {m} finite values")
+        starts.append(val if val is not None else [0.0] * m)
+    exprs = []
+    for i, (a, q0, qd0) in enumerate(zip(acc.exprs, *starts, strict=True)):
+        try:
+            exprs.append(from_acceleration(a, q0, qd0))
+        except ExprError as e:
+            raise ScenarioError(file, f"{path}.acceleration", str(e.with_index(i))) from None
+    return ExprTrajectory(VectorExpr(exprs))
+
+
 def resolve(spec: Scenario, file: Path) -> Loaded:
     """Cross-reference names, parse expressions and check the graph (see module docstring)."""
     plant = PLANTS[spec.plant.kind]
@@ -429,9 +460,7 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
     }
 
     leaders = {
-        ldr.name: ExprTrajectory(
-            _vector(file, f"leaders[{k}].trajectory.expr", ldr.trajectory.expr, m)
-        )
+        ldr.name: _trajectory(file, f"leaders[{k}].trajectory", ldr.trajectory, m)
         for k, ldr in enumerate(spec.leaders)
     }
     if slots:  # generated agents starting at their slot: q_L(0) + q_diL + scatter
