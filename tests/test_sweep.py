@@ -235,6 +235,8 @@ def test_resume_with_changed_spec_is_refused(sweep_file, tmp_path: Path) -> None
         ({"gains": {"k": {"low": 1, "high": 5, "scale": "exp"}}}, "gains.k.scale", "linear"),
         ({"cost": "max_abs_u"}, "cost", "must be a number"),
         ({"cost": "JJ"}, "cost", "unknown metric 'JJ'"),
+        ({"cost": "min_separation"}, "cost", "unknown metric 'min_separation'"),  # arms
+        ({"constraints": [{"metric": "JJ", "max": 1}]}, "constraints[0].metric", "unknown metric"),
         ({"constraints": [{"metric": "max_abs_u", "max": [1, 2, 3]}]}, "constraints[0].max", "2"),
         ({"base": "nope.yaml"}, "base", "no scenario 'nope.yaml'"),
         ({"sampler": "grid"}, "gains.k", "grid needs num"),
@@ -248,6 +250,29 @@ def test_bad_sweep_file_exit_2_one_line(sweep_file, capsys, over, path, reason) 
     assert "\n" not in line and "Traceback" not in line
     assert line.startswith(f"error: {p}: {path}: "), line
     assert reason in line, line
+
+
+def test_a_ship_sweep_may_cost_the_formation_error(tmp_path: Path) -> None:
+    """A vehicle's metrics are costs and constraints of a sweep (not contacts: samples are not
+    replayed through collision detection)."""
+    base = yaml.safe_load((scenarios_dir() / "ch2_formation_ships.yaml").read_text())
+    base["time"]["duration"] = 1.0
+    base["metrics"] = {"formation_error_pos": {"window": [0.5, 1.0]}}
+    base["checks"] = []
+    (tmp_path / "ships.yaml").write_text(yaml.safe_dump(base))
+    raw = {"schema_version": 1, "name": "t_ships", "base": "ships.yaml", "seed": 1,
+           "budget": 2, "gains": {"chi": {"low": 50, "high": 150}},
+           "cost": "formation_error_pos",
+           "constraints": [{"metric": "max_force_norm", "max": 1e6}]}  # fmt: skip
+    p = tmp_path / "sweep.yaml"
+    p.write_text(yaml.safe_dump(raw))
+    recs = list(run_sweep(load_sweep(p), tmp_path / "out", workers=1, tty=False).records.values())
+    assert len(recs) == 2 and all(r["status"] == "ok" for r in recs)
+    assert all(r["cost"] == r["metrics"]["formation_error_pos"] > 0 for r in recs)
+    raw["cost"] = "contacts"
+    p.write_text(yaml.safe_dump(raw))
+    with pytest.raises(ScenarioError, match="cost: unknown metric 'contacts'"):
+        load_sweep(p)
 
 
 def test_infeasible_constraint_aborts_samples_early(sweep_file, tmp_path: Path, capsys) -> None:

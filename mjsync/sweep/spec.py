@@ -38,22 +38,23 @@ from typing import Any, Literal
 import numpy as np
 from pydantic import Field, ValidationError
 
-from mjsync import metrics as met
 from mjsync.controllers import CONTROLLERS
 from mjsync.paths import resolve_scenario, resolve_sweep
+from mjsync.plants.base import Plant
 from mjsync.rng import stream
 from mjsync.scenario import (
+    VECTOR_METRICS,
     CheckSpec,
     Loaded,
     ScenarioError,
     Strict,
     first_error,
     load,
+    metric_names,
     read_yaml,
 )
 
 SWEEP_SCHEMA_VERSION = 1
-VECTOR_METRICS = ("max_abs_u",)  # metrics that are one number per coordinate
 
 
 class GainSpec(Strict):
@@ -257,15 +258,22 @@ def _check_gains(file: Path, spec: SweepSpec, base: Loaded) -> None:
                     ) from None
 
 
-def _check_metrics(file: Path, spec: SweepSpec, m: int) -> None:
-    known = ", ".join(met.METRICS)
-    if spec.cost not in met.METRICS:
+def _check_metrics(file: Path, spec: SweepSpec, plant: Plant) -> None:
+    """The cost and constraints name metrics a sample reports (a vehicle's too, except
+    contacts: a sample is not replayed through collision detection)."""
+    names = [n for n in metric_names(plant) if n != "contacts"]
+    known, m = ", ".join(names), plant.m
+    if spec.cost not in names:
         raise ScenarioError(file, "cost", f"unknown metric '{spec.cost}' (metrics: {known})")
     if spec.cost in VECTOR_METRICS:
         raise ScenarioError(
             file, "cost", f"{spec.cost} is one number per coordinate; the cost must be a number"
         )
     for k, c in enumerate(spec.constraints):
+        if c.metric not in names:
+            raise ScenarioError(
+                file, f"constraints[{k}].metric", f"unknown metric '{c.metric}' (metrics: {known})"
+            )
         if c.max is None and c.min is None:
             raise ScenarioError(file, f"constraints[{k}]", "a constraint needs max, min or both")
         for key in ("max", "min"):
@@ -300,7 +308,7 @@ def load_sweep(path: str | Path, budget: int | None = None) -> Sweep:
     # validated spec as the user set it, which parses back to the same spec.
     base_raw = base.spec.model_dump(mode="json", exclude_unset=True)
     _check_gains(file, spec, base)
-    _check_metrics(file, spec, base.plant.m)
+    _check_metrics(file, spec, base.plant)
     size = None
     if spec.sampler == "grid":
         size = grid_size(spec)
