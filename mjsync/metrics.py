@@ -11,9 +11,10 @@ with position and angle coordinates: the ships) also report
     formation_error_pos   max_{t, i} ||(q_L - q_i + q_diL)_pos|| (m)   the last 5 s by default
     formation_error_yaw   max_{t, i} |(q_L - q_i + q_diL)_angle| (rad)
     min_separation        min_{t, i<j} ||p_i - p_j|| of the agents' origins (m), whole run
-    contacts              MuJoCo contacts between different agents' hull geoms, summed over
-                          the control steps (evaluated on the trajectory with the hulls made
-                          collidable, so it counts overlaps also when contacts are off)
+    contacts              MuJoCo contact points between different agents' hull geoms, summed
+                          over the control steps (the trajectory replayed through collision
+                          detection with the hulls made collidable, so it counts overlaps also
+                          when contacts are off; NaN for a diverged run)
     max_force_norm        max_{t, i} ||u_i,pos|| (N), the effort window
     max_moment            max_{t, i} |u_i,angle| (N m)
 
@@ -110,29 +111,36 @@ def max_moment(result: Result, window: tuple[float, float], ang: Sequence[int]) 
     return float(np.abs(u).max()) if u.size else math.nan
 
 
-def contacts(result: Result, window: tuple[float, float], world: World) -> int:
-    """MuJoCo contacts between hull geoms of different agents, summed over the control steps
-    in the window: the trajectory replayed through mj_collision on the world with its hulls
+def contact_counts(result: Result, window: tuple[float, float], world: World) -> np.ndarray:
+    """MuJoCo contacts between hull geoms of different agents at each control step in the
+    window: the trajectory replayed through mj_collision on the world with its hulls made
     collidable."""
     spec = world.spec.copy()
-    names = [a.name for a in world.agents]
-    set_contacts(spec, world.plant, names, True)
+    set_contacts(spec, world.plant, [a.name for a in world.agents], True)
     model = spec.compile()
     data = mujoco.MjData(model)
     owner = np.full(model.nbody, -1)
     for k, a in enumerate(world.agents):
         owner[a.body_ids] = k
     gowner = owner[model.geom_bodyid]
-    qadr = world.qadr
-    count = 0
-    for q in result.q[window_mask(result.t, window)]:
-        data.qpos[qadr] = q
+    rows = result.q[window_mask(result.t, window)]
+    out = np.zeros(len(rows), dtype=np.int64)
+    for k, q in enumerate(rows):
+        data.qpos[world.qadr] = q
         mujoco.mj_kinematics(model, data)
         mujoco.mj_collision(model, data)
         if data.ncon:
             g = data.contact.geom[: data.ncon]
-            count += int(np.count_nonzero(gowner[g[:, 0]] != gowner[g[:, 1]]))
-    return count
+            out[k] = np.count_nonzero(gowner[g[:, 0]] != gowner[g[:, 1]])
+    return out
+
+
+def contacts(result: Result, window: tuple[float, float], world: World) -> float:
+    """Contact points between different agents' hulls, summed over the control steps (NaN
+    for a run that diverged: its last states are no configuration to collide)."""
+    if result.divergence is not None:
+        return math.nan
+    return float(contact_counts(result, window, world).sum())
 
 
 def compute(

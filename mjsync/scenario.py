@@ -97,9 +97,9 @@ class FormationSpec(Strict):
 
     kind: Literal["grid", "circle"]
     columns: int | None = Field(None, ge=1, description="grid: agents per row")
-    spacing: float | None = Field(None, gt=0, description="grid: m between slots")
-    behind: float = Field(0.0, description="grid: m from the leader back (-x) to the first row")
-    radius: float | None = Field(None, gt=0, description="circle: m")
+    spacing: float | None = Field(None, gt=0, allow_inf_nan=False, description="grid: m apart")
+    behind: float = Field(0.0, allow_inf_nan=False, description="grid: m from the leader back")
+    radius: float | None = Field(None, gt=0, allow_inf_nan=False, description="circle: m")
 
 
 class AgentsGenerator(Strict):
@@ -313,9 +313,13 @@ _TYPE_MISMATCH = ("list_type", "dict_type", "model_type", "model_attributes_type
 
 def _branch(part: object) -> bool:
     return isinstance(part, str) and (
-        part.startswith(("tuple[", "function-", "list[", "dict[", "constrained-"))
+        part.startswith(("tuple[", "function-", "list[", "dict[", "constrained-", "literal["))
         or part in _MODEL_NAMES
     )
+
+
+def _keys(loc: tuple[Any, ...]) -> tuple[Any, ...]:
+    return tuple(p for p in loc if not _branch(p))
 
 
 def first_error(file: Path, err: ValidationError, prefix: str = "") -> ScenarioError:
@@ -323,7 +327,8 @@ def first_error(file: Path, err: ValidationError, prefix: str = "") -> ScenarioE
     generator) a member whose type the input has over 'should be a valid list'."""
     errors = err.errors()
     fitting = [e for e in errors if e["type"] not in _TYPE_MISMATCH]
-    e = fitting[0] if fitting else errors[0]
+    # no member fits: the deepest error is the one inside the member the input was meant for
+    e = fitting[0] if fitting else max(errors, key=lambda x: len(_keys(x["loc"])))
     loc = tuple(p for p in e["loc"] if not _branch(p))
     path = key_path(loc)
     if prefix:
@@ -420,6 +425,12 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
     def fail(path: str, reason: str) -> ScenarioError:
         return ScenarioError(file, path, reason)
 
+    if spec.time.integrator == "RK4" and not plant.rk4:
+        raise fail(
+            "time.integrator",
+            f"the {plant.kind} plant's forces are set once per physics step and RK4's inner "
+            "stages would not see them: use Euler, implicitfast or implicit",
+        )
     if spec.plant.contacts and not plant.hull_geoms:
         raise fail("plant.contacts", f"the {plant.kind} plant has no hull geoms to collide")
     agents, slots = _agents(spec, plant, file)
@@ -464,7 +475,10 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
         for k, ldr in enumerate(spec.leaders)
     }
     if slots:  # generated agents starting at their slot: q_L(0) + q_diL + scatter
-        qL0 = next(iter(leaders.values())).sample(np.zeros(1))[0][0]
+        try:
+            qL0 = next(iter(leaders.values())).sample(np.zeros(1))[0][0]
+        except ExprError as e:
+            raise fail("agents.q0", f"slot: the leader at t = 0: {e}") from None
         for name, jitter in slots.items():
             q0[name] = qL0 + offsets[name] + jitter
 
@@ -656,6 +670,10 @@ def _formation(gen: AgentsGenerator, plant: Plant, file: Path) -> np.ndarray | N
         raise ScenarioError(file, "agents.offsets", f"the {plant.kind} plant has no positions")
     out = np.zeros((gen.count, plant.m))
     k = np.arange(gen.count)
+    unused = ("radius",) if f.kind == "grid" else ("columns", "spacing")
+    for key in unused:
+        if getattr(f, key) is not None:
+            raise ScenarioError(file, f"agents.offsets.{key}", f"not a key of a {f.kind}")
     if f.kind == "grid":
         for key in ("columns", "spacing"):
             if getattr(f, key) is None:

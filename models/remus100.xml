@@ -10,7 +10,7 @@
   drag, weight and buoyancy come from mjsync.plants.remus100 as generalized forces (MuJoCo's
   gravity is off for this plant), so that MuJoCo's acceleration is the model's.
 
-  The hull is drawn 1.33 m long with a 0.191 m diameter. Geoms never collide unless a scenario
+  The hull is drawn 1.33 m long (tail tip -0.73 m, nose tip 0.60 m) with a 0.191 m diameter. Geoms never collide unless a scenario
   sets plant.contacts: true (hull geoms hull, nose, tail).
 
   Element names the code relies on: body hull; joints x, y, z, phi, theta, psi; actuators
@@ -35,10 +35,10 @@
         <joint name="phi" type="hinge" axis="1 0 0"/>
         <inertial pos="0 0 0.0196" mass="30.51" diaginertia="0.1653 3.4383 3.45"/>
         <geom name="hull" type="cylinder" size="0.0955 0.45" euler="0 1.5708 0" rgba="0.9 0.75 0.1 1"/>
-        <geom name="nose" type="ellipsoid" size="0.12 0.0955 0.0955" pos="0.45 0 0" rgba="0.9 0.75 0.1 1"/>
-        <geom name="tail" type="ellipsoid" size="0.215 0.0955 0.0955" pos="-0.45 0 0" rgba="0.25 0.25 0.28 1"/>
-        <geom name="fin_v" type="box" size="0.05 0.004 0.14" pos="-0.58 0 0" rgba="0.2 0.2 0.22 1"/>
-        <geom name="fin_h" type="box" size="0.05 0.14 0.004" pos="-0.58 0 0" rgba="0.2 0.2 0.22 1"/>
+        <geom name="nose" type="ellipsoid" size="0.15 0.0955 0.0955" pos="0.45 0 0" rgba="0.9 0.75 0.1 1"/>
+        <geom name="tail" type="ellipsoid" size="0.28 0.0955 0.0955" pos="-0.45 0 0" rgba="0.25 0.25 0.28 1"/>
+        <geom name="fin_v" type="box" size="0.05 0.004 0.14" pos="-0.62 0 0" rgba="0.2 0.2 0.22 1"/>
+        <geom name="fin_h" type="box" size="0.05 0.14 0.004" pos="-0.62 0 0" rgba="0.2 0.2 0.22 1"/>
       </body>
     </frame>
   </worldbody>

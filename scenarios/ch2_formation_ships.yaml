@@ -48,7 +48,7 @@ checks:
   - {metric: formation_error_pos, max: 0.05}     # m; measured 0.027 (README)
   - {metric: formation_error_yaw, max: 0.05}     # rad; measured 0.0021
   # not checked: contacts. From Table 2-3's starts the paths of f1 and f4 to their slots cross,
-  # and both get there at t = 0.49 s: their origins pass 0.10 m apart and the hulls overlap for
-  # 0.23 s (799 contact-steps). The seed's ships are points. With plant.contacts: true they
+  # and both get there at t = 0.49 s: their origins pass 0.10 m apart and the hulls touch at 155
+  # control steps (799 contact points). The seed's ships are points. With plant.contacts: true they
   # collide instead (ch2_formation_ships_contacts.yaml).
 record: {rate_hz: 50, every: 10}                # series at 100 Hz (metrics use every step)

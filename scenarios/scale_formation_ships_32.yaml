@@ -40,7 +40,7 @@ metrics:
   formation_error_pos: {window: [25, 30]}
   formation_error_yaw: {window: [25, 30]}
 checks:
-  - {metric: formation_error_pos, max: 0.05}     # m; measured 0.021 (README)
-  - {metric: formation_error_yaw, max: 0.05}     # rad; measured 0.003
+  - {metric: formation_error_pos, max: 0.05}     # m; measured 0.023 (README)
+  - {metric: formation_error_yaw, max: 0.05}     # rad; measured 0.0023
   - {metric: contacts, max: 0}
 record: {rate_hz: 25, every: 10}

@@ -56,9 +56,18 @@ def smc(raw: dict) -> None:
          "checks[0].metric", "unknown metric 'min_separation' (known for two_link_arm"),
         (SHIPS, {}, smc, "agents", "the sliding_mode controller has no formation error"),
         (SCALE, {"agents": {"offsets": None}}, None, "agents.q0", '"slot" needs agents.offsets'),
-        (SCALE, {"agents": {"offsets": {"kind": "grid", "spacing": 3}}}, None,
+        (SCALE, {"agents": {"offsets": {"kind": "grid", "spacing": 3, "radius": None}}}, None,
          "agents.offsets.columns", "required for a grid"),
         (SCALE, {"agents": {"scatter": [1, 1]}}, None, "agents.scatter", "needs 3 values"),
+        (SCALE, {"agents": {"scatter": 0.5}}, None, "agents.scatter", "valid list"),
+        (SCALE, {"agents": {"q0": "slots"}}, None, "agents.q0", "'slot'"),
+        (SCALE, {"agents": {"offsets": {"radius": float("inf")}}}, None, "agents.offsets.radius",
+         "finite"),
+        (SCALE, {"agents": {"offsets": {"columns": 3}}}, None, "agents.offsets.columns",
+         "not a key of a circle"),
+        (SCALE, {"leaders": [{"name": "L", "trajectory": {"expr": ["log(t)", "0", "0"]}}]}, None,
+         "agents.q0", "the leader at t = 0"),
+        (SHIPS, {"time": {"integrator": "RK4"}}, None, "time.integrator", "RK4's inner stages"),
         (SCALE, {"agents": {"offsets": {"kind": "circle", "radius": None}}}, None,
          "agents.offsets.radius", "required for a circle"),
     ],
@@ -83,8 +92,8 @@ def test_generated_slots_and_scatter(tmp_path) -> None:
     assert all(np.array_equal(loaded.q0[i], again.q0[i]) for i in loaded.followers)
     other = load(SCALE, seed=8)
     assert not np.array_equal(other.q0["s1"], loaded.q0["s1"])
-    grid = load(write(tmp_path, SCALE, {"agents": {"offsets": {
-        "kind": "grid", "columns": 8, "spacing": 3.0, "behind": 2.0}}}))  # fmt: skip
+    layout = {"kind": "grid", "columns": 8, "spacing": 3.0, "behind": 2.0, "radius": None}
+    grid = load(write(tmp_path, SCALE, {"agents": {"offsets": layout}}))
     g = np.array([grid.offsets[i] for i in grid.followers])
     assert g[0, 0] == -2.0 and g[8, 0] == -5.0 and g[0, 1] == 10.5 and g[7, 1] == -10.5
 

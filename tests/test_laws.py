@@ -340,11 +340,25 @@ def test_rise_formation_is_2_38_per_agent(m: int) -> None:
 
 
 def test_zero_offsets_are_synchronization_bit_for_bit() -> None:
-    """formation_bias of zero offsets is zero, and RISE with it is the synchronization law of
-    the per-agent equations above, bit for bit (test_law_matches_its_equations_per_agent)."""
-    z = np.zeros((len(FOLLOWERS), 3))
+    """RISE with the formation bias of zero offsets runs the synchronization equations
+    (2-5), (2-6), (2-13), (2-14) per agent (rise_equations, no offsets), bit for bit."""
+    m = 3
+    law = CONTROLLERS["rise"](m)
+    c = Case("rise", m, seed=99)
+    z = np.zeros((len(FOLLOWERS), m))
     bias = formation_bias(z, GRAPH.a, GRAPH.senders, GRAPH.eoff, GRAPH.b, GRAPH.poff)
     assert np.array_equal(bias, z)
-    law = CONTROLLERS["rise"](3)
-    gains = lane_gains("rise", CASES["rise"])
-    assert np.array_equal(law.gain_array(gains, bias), law.gain_array(gains))
+    c.G = law.gain_array(c.gains, bias)
+    S = c.S0.copy()
+    refs = {(b, i): rise_equations(c.gains[b][i], m) for b in range(B)
+            for i in range(len(FOLLOWERS))}  # fmt: skip
+    for _ in range(STEPS):
+        X, inbox, pub_in, lead = c.step_inputs()
+        law.publish_kernel(*c.args(X, inbox, lead, S), c.env, X)
+        inbox[..., 2 * m :] = pub_in
+        u = np.zeros((B, len(FOLLOWERS), m))
+        law.control_kernel(*c.args(X, inbox, lead, S), c.env, u)
+        for (b, i), ref in refs.items():
+            own, u_ref = ref(agent_view(c, X, inbox, lead, b, i))
+            assert np.array_equal(X[b, i, 2 * m :], own)
+            assert np.array_equal(u[b, i], u_ref)

@@ -7,7 +7,6 @@ import contextlib
 import io
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from mjsync import cli
@@ -30,7 +29,7 @@ def built(tmp_path_factory) -> tuple[Path, str]:
 def test_files(built) -> None:
     out, printed = built
     for f in ("ships.md", "ships/fig2-7.png", "ships/fig2-8.png"):
-        assert ((out / f).is_file() and (out / f).stat().st_size > 10_000) or f == "ships.md"
+        assert (out / f).is_file() and (out / f).stat().st_size > 2_000, f
         assert str(out / f) in printed
     png = (out / "ships/fig2-7.png").read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n"
@@ -55,5 +54,9 @@ def test_closest_pass_is_the_crossing() -> None:
     assert {a, b} == {"f1", "f4"} and dist == pytest.approx(rep.values["min_separation"])
     assert 0.3 < when < 0.7
     assert ships.settling(rep) < 10.0
-    peak_t, late_f, late_m = ships.efforts(rep)
-    assert late_f < rep.values["max_force_norm"] and np.isfinite(late_m) and peak_t < 1.0
+    peak_t, peak_m_t, late_f, late_m = ships.efforts(rep)
+    assert late_f < rep.values["max_force_norm"] and late_m < rep.values["max_moment"]
+    assert peak_t < 1.0 and peak_m_t < 1.0
+    n, (t0, t1) = ships.touching(rep)
+    assert n > 0 and 0.3 < t0 < when < t1 < 0.7
+    assert n < rep.values["contacts"]  # several contact points per step

@@ -61,6 +61,7 @@ class Plant(ABC):
     # every agent's coordinates in one earth-fixed frame (vehicles): all bases at the origin
     shared_frame: ClassVar[bool] = False
     gravity: ClassVar[bool] = True  # False: MuJoCo's gravity off (the plant's hook models it)
+    rk4: ClassVar[bool] = True  # False: its hooks' forces, set once a step, would be stale in RK4
     hull_geoms: ClassVar[tuple[str, ...]] = ()  # geoms that collide when plant.contacts is on
     # coordinates that are positions (m) and angles (rad), for the formation metrics
     position_coords: ClassVar[tuple[int, ...]] = ()

@@ -169,6 +169,7 @@ class CyberShip2(Plant):
     model_file: ClassVar[str] = "cybership2.xml"
     spacing: ClassVar[float] = 2.0
     shared_frame: ClassVar[bool] = True
+    rk4: ClassVar[bool] = False  # the hydrodynamics are applied once per physics step
     hull_geoms: ClassVar[tuple[str, ...]] = ("hull_aft", "hull_bow")
     position_coords: ClassVar[tuple[int, ...]] = (0, 1)
     angle_coords: ClassVar[tuple[int, ...]] = (2,)

@@ -260,6 +260,7 @@ class Remus100(Plant):
     model_file: ClassVar[str] = "remus100.xml"
     spacing: ClassVar[float] = 2.0
     shared_frame: ClassVar[bool] = True
+    rk4: ClassVar[bool] = False  # the hydrodynamics are applied once per physics step
     gravity: ClassVar[bool] = False  # weight and buoyancy are the hook's g(eta)
     hull_geoms: ClassVar[tuple[str, ...]] = ("hull", "nose", "tail")
     position_coords: ClassVar[tuple[int, ...]] = (0, 1, 2)

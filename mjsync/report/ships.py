@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from mjsync import __version__
+from mjsync import metrics as met
 from mjsync.job import RunReport, run
 from mjsync.paths import scenarios_dir
 from mjsync.report import Built
@@ -22,6 +23,7 @@ from mjsync.report import analysis as an
 from mjsync.report.plots import Panel, panel_figure
 from mjsync.report.text import fmt, git_commit, md_table, shown
 from mjsync.scenario import load
+from mjsync.world import World
 
 SCENARIO = "ch2_formation_ships"
 CONTACTS = "ch2_formation_ships_contacts"
@@ -41,7 +43,7 @@ ROWS = (
     Row("formation_error_pos", "m", "converges (Fig. 2-8; no number given)"),
     Row("formation_error_yaw", "rad", "converges (Fig. 2-8; no number given)"),
     Row("min_separation", "m", "not reported (the ships are points)"),
-    Row("contacts", "contact-steps", "not modelled"),
+    Row("contacts", "contact points, summed over steps", "not modelled"),
     Row("max_force_norm", "N", "not reported"),
     Row("max_moment", "N m", "not reported"),
 )
@@ -137,15 +139,29 @@ def closest_pass(rep: RunReport) -> tuple[str, str, float, float]:
     return best
 
 
-def efforts(rep: RunReport) -> tuple[float, float, float]:
-    """(time of the peak ||u_xy|| in the effort window, max ||u_xy|| and max |u_psi| after 2 s)."""
+def efforts(rep: RunReport) -> tuple[float, float, float, float]:
+    """(times of the peak ||u_xy|| and of the peak |u_psi| in the effort window, max ||u_xy||
+    and max |u_psi| after 2 s)."""
     r = rep.result
     w = rep.loaded.windows["max_force_norm"]
     f = np.linalg.norm(r.u[..., :2], axis=2).max(axis=1)
+    mz = np.abs(r.u[..., 2]).max(axis=1)
     inside = (r.t >= w[0] - 1e-9) & (r.t <= w[1] + 1e-9)
     late = r.t >= 2.0
-    return (float(r.t[inside][np.argmax(f[inside])]), float(f[late].max()),
-            float(np.abs(r.u[late, :, 2]).max()))  # fmt: skip
+    t_in = r.t[inside]
+    return (float(t_in[np.argmax(f[inside])]), float(t_in[np.argmax(mz[inside])]),
+            float(f[late].max()), float(mz[late].max()))  # fmt: skip
+
+
+def touching(rep: RunReport) -> tuple[int, tuple[float, float]]:
+    """(control steps at which two hulls touch, (first, last) such time)."""
+    r = rep.result
+    world = World(rep.loaded)
+    counts = met.contact_counts(r, (0.0, rep.loaded.spec.time.duration), world)
+    k = np.flatnonzero(counts)
+    if len(k) == 0:
+        return 0, (math.nan, math.nan)
+    return len(k), (float(r.t[k[0]]), float(r.t[k[-1]]))
 
 
 def render(reps: Sequence[RunReport], figures: Sequence[str], commit: tuple[str | None, bool]
@@ -156,7 +172,8 @@ def render(reps: Sequence[RunReport], figures: Sequence[str], commit: tuple[str 
     rev = "not in a git checkout" if head is None else f"`{head}`" + (
         " (with uncommitted changes in tracked files)" if dirty else "")  # fmt: skip
     a, b, dist, when = closest_pass(rep)
-    peak_t, late_f, late_m = efforts(rep)
+    peak_t, peak_m_t, late_f, late_m = efforts(rep)
+    n_touch, t_touch = touching(rep)
     passed = all(rep.values[k] <= v for k, v in BOUNDS.items())
     lines = [
         "# Chapter 2, Sec. 2.5.2: formation control of four CyberShip II",
@@ -188,13 +205,15 @@ def render(reps: Sequence[RunReport], figures: Sequence[str], commit: tuple[str 
         "",
         f"- **The ships' paths cross.** From Table 2-3's starts the paths of {a} and {b} to "
         f"their slots cross, and both reach the crossing together: their origins pass "
-        f"{dist:.2f} m apart at t = {when:.2f} s, and their 1.255 m hulls overlap "
-        f"({fmt(rep.values['contacts'], 3)} contact-steps; `contacts` replays the run through "
-        "MuJoCo's collision detection). The seed's ships are points, so it could not see "
+        f"{dist:.2f} m apart at t = {when:.2f} s, and their 1.255 m hulls touch at "
+        f"{n_touch} control steps between t = {t_touch[0]:.3f} and {t_touch[1]:.3f} s "
+        f"({fmt(rep.values['contacts'], 3)} contact points in all; `contacts` replays the run "
+        "through MuJoCo's collision detection). The seed's ships are points, so it could not see "
         "this; its claim that the ships converge holds either way. With colliding hulls the "
         "ships push each other apart and still converge (second column).",
         f"- **Efforts.** The seed's gains ask for up to {fmt(rep.values['max_force_norm'], 3)} N "
-        f"(at t = {peak_t:.2f} s) and {fmt(rep.values['max_moment'], 3)} N m while the errors "
+        f"(at t = {peak_t:.2f} s) and {fmt(rep.values['max_moment'], 3)} N m (at "
+        f"t = {peak_m_t:.2f} s) while the errors "
         "are metres and radians (the ships start up to 11 rad from the leader's heading); "
         f"after 2 s at most {fmt(late_f, 3)} N and {fmt(late_m, 3)} N m. The seed reports no "
         "efforts, and the model has no actuator limit. With colliding hulls the peaks double "
