@@ -197,6 +197,21 @@ class Graph:
                 f"(followers: {shown})"
             )
 
+    def check_assumption_3_5(self) -> None:
+        """Raise GraphError unless the follower graph is undirected and a leader reaches every
+        follower (the seed's Assumption 3.5: each connected component holds a pinned follower;
+        then L_F + B is positive definite). The error names a follower no leader reaches."""
+        fwd = set(zip(self.receivers.tolist(), self.senders.tolist(), self.a.tolist(), strict=True))
+        if any((s, r, a) not in fwd for r, s, a in fwd):
+            raise GraphError("follower graph must be undirected (a_ij = a_ji)")
+        pinned = {self.followers[r] for r in self.pin_receivers.tolist()}
+        for comp in self.components():
+            if not pinned.intersection(comp):
+                raise GraphError(
+                    f"no leader reaches follower '{comp[0]}': its component {_show([comp])} "
+                    "has no pin (Assumption 3.5)"
+                )
+
 
 def _show(comps: list[list[str]], limit: int = 4) -> str:
     def one(c: list[str]) -> str:

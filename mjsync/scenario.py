@@ -551,6 +551,11 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
         except ValueError as e:
             where = f"controller.per_agent.{i}" if i in ctl.per_agent else "controller.gains"
             raise fail(where, str(e)) from None
+    if cls.containment:
+        try:
+            graph.check_assumption_3_5()
+        except GraphError as e:
+            raise fail("network", str(e)) from None
     if cls.sync_to_one_leader:
         if len(lnames) != 1:
             raise fail(

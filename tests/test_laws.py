@@ -34,6 +34,7 @@ CASES = {
     "rise": {"k": 50.0, "alpha1": 6.0, "alpha2": 10.0, "chi": 200.0},
     "sliding_mode": {"alpha": 10.0, "beta": 12.0, "K": 100.0, "beta_s": 40.0},
     "nn_adaptive": {"lam": 15.0, "c": 50.0, "F": 50.0, "kappa": 0.01, "hidden": 8},
+    "containment": {"k": 5.0, "chi": 2.0, "alpha1": 0.5, "alpha2": 0.3},
     # the NN law's options: sigmoid units, the robust term, fewer hidden units in one lane
     "nn_adaptive/sigmoid+robust": {"lam": 8.0, "c": 30.0, "F": 20.0, "kappa": 0.05,
                                    "hidden": 6, "activation": "sigmoid", "k_z": 0.5,
@@ -185,6 +186,30 @@ def rise_equations(g, m: int) -> Callable:
     return step
 
 
+def containment_equations(g, m: int) -> Callable:
+    """(3-3), (3-5), (3-8), (3-9) as vectors (k_s, chi one number each here)."""
+    nu = np.zeros(m)
+
+    def step(ib) -> tuple[np.ndarray, np.ndarray]:
+        nonlocal nu
+        e1, e1d = -consensus(ib, "q"), -consensus(ib, "qd")
+        e2 = e1d + g.alpha1 * e1
+        p = (g.k + 1) * e2
+        own = np.concatenate([p, g.alpha2 * p, g.chi * np.sign(e2)])
+        b_ii = sum(ib.b.values())
+        sp, sa, sx = np.zeros(m), np.zeros(m), np.zeros(m)
+        for j, a in ib.a.items():
+            pub = ib.neighbours[j]["pub"]
+            sp += a * (pub[:m] - own[:m])
+            sa += a * (pub[m : 2 * m] - own[m : 2 * m])
+            sx += a * (pub[2 * m :] - own[2 * m :])
+        u = sp - b_ii * p + nu
+        nu = nu + ib.dt * (sa + sx - b_ii * own[m : 2 * m] - b_ii * own[2 * m :])
+        return own, u
+
+    return step
+
+
 def smc_equations(g, m: int) -> Callable:
     """The sliding-mode reconstruction (docs/baselines.md) as vectors."""
     v = np.zeros(m)
@@ -235,6 +260,8 @@ def test_law_matches_its_equations_per_agent(law: str, m: int) -> None:
                 if (b, i) not in refs:
                     if name == "rise":
                         refs[b, i] = rise_equations(g, m)
+                    elif name == "containment":
+                        refs[b, i] = containment_equations(g, m)
                     elif name == "sliding_mode":
                         refs[b, i] = smc_equations(g, m)
                     else:

@@ -11,6 +11,8 @@ Three levels, over every law and every channel model:
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 import yaml
@@ -28,6 +30,7 @@ LAWS = {
     "rise": scenarios_dir() / "ch2_sync_rise.yaml",
     "nn_adaptive": scenarios_dir() / "ch2_sync_nn.yaml",
     "sliding_mode": scenarios_dir() / "ch2_sync_smc.yaml",
+    "containment": Path(__file__).parent / "data" / "containment_arms.yaml",  # until Ch. 3's
 }
 
 

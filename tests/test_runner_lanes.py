@@ -29,6 +29,9 @@ LANE_GAINS = {  # three lanes per law: the swept floats differ (the NN's hidden 
                     {"lam": 90.0, "c": 37.0, "F": 12.5, "kappa": 0.06, "hidden": 5},
                     {"lam": 2.0, "c": 10.0, "F": 200.0, "kappa": 0.001, "hidden": 8,
                      "activation": "sigmoid"}],
+    "containment": [{"k": [30.0, 10.0], "chi": [2.0, 1.0], "alpha1": 2.0, "alpha2": 2.0},
+                    {"k": 50.0, "chi": 0.0, "alpha1": 4.0, "alpha2": 1.0},
+                    {"k": [5.0, 20.0], "chi": 5.0, "alpha1": 0.5, "alpha2": 8.0}],
 }  # fmt: skip
 
 

@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 from mjsync.controllers.base import Gains, Law
+from mjsync.controllers.containment import Containment
 from mjsync.controllers.nn_adaptive import NNAdaptive
 from mjsync.controllers.rise import Rise
 from mjsync.controllers.sliding_mode import SlidingMode
 
-CONTROLLERS: dict[str, type[Law]] = {c.name: c for c in (Rise, NNAdaptive, SlidingMode)}
+CONTROLLERS: dict[str, type[Law]] = {
+    c.name: c for c in (Rise, NNAdaptive, SlidingMode, Containment)
+}
 
 __all__ = ["CONTROLLERS", "Gains", "Law"]

@@ -46,6 +46,7 @@ class Law:
     publishes: ClassVar[tuple[str, ...]] = ()  # published fields, m values each
     sync_to_one_leader: ClassVar[bool] = False  # needs one leader and Assumption 2.5
     formation: ClassVar[bool] = False  # takes formation offsets q_diL: G rows end with c_i (m)
+    containment: ClassVar[bool] = False  # needs Assumption 3.5 (a leader reaches every follower)
     description: ClassVar[str] = ""
     publish_kernel: ClassVar[object | None] = None  # numba dispatchers with the LAW signature
     control_kernel: ClassVar[object]

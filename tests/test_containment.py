@@ -1,0 +1,68 @@
+"""The containment law in the loop: with still leaders the followers settle on the seed's
+containment equilibrium q* = (L_F + B)^-1 W q_L (E_1 = 0 in (3-4)); the graph rule of
+Assumption 3.5."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from mjsync.runner import Runner
+from mjsync.scenario import ScenarioError, load
+
+FIXTURE = Path(__file__).parent / "data" / "containment_arms.yaml"
+
+
+def variant(tmp_path: Path, **over) -> Path:
+    raw = yaml.safe_load(FIXTURE.read_text())
+    raw.update(over)
+    p = tmp_path / "c.yaml"
+    p.write_text(yaml.safe_dump(raw))
+    return p
+
+
+def equilibrium(loaded, q_leaders: np.ndarray) -> np.ndarray:
+    """(N, m) q* from the graph written out: L_F + B and the pin weights W (N, L)."""
+    g = loaded.graph
+    n = len(g.followers)
+    A = np.zeros((n, n))
+    for r, s, a in zip(g.receivers, g.senders, g.a, strict=True):
+        A[r, s] -= a
+        A[r, r] += a
+    W = np.zeros((n, len(g.leaders)))
+    for r, ld, b in zip(g.pin_receivers, g.pin_leaders, g.b, strict=True):
+        A[r, r] += b
+        W[r, ld] += b
+    return np.linalg.solve(A, W @ q_leaders)
+
+
+def test_still_leaders_give_the_containment_equilibrium(tmp_path) -> None:
+    leaders = [{"name": "L", "trajectory": {"expr": ["0.5", "0.3"]}},
+               {"name": "L2", "trajectory": {"expr": ["-0.4", "-0.3"]}}]  # fmt: skip
+    loaded = load(variant(tmp_path, leaders=leaders, time={"duration": 10.0, "dt": 0.001}))
+    res = Runner(loaded).run()[0]
+    qstar = equilibrium(loaded, res.q_leaders[-1])
+    assert np.abs(res.q[0] - qstar).max() > 0.1  # it started away from it
+    assert np.abs(res.q[-1] - qstar).max() < 1e-4
+    # and q* is inside the leaders' hull: a convex combination of them (Lemma 3.1)
+    lo, hi = res.q_leaders[-1].min(axis=0), res.q_leaders[-1].max(axis=0)
+    assert np.all(qstar >= lo - 1e-12) and np.all(qstar <= hi + 1e-12)
+
+
+@pytest.mark.parametrize(
+    ("network", "reason"),
+    [
+        ({"edges": [["f1", "f2"], ["f3", "f4"]], "pins": {"f1": {"L": 1.0}}},
+         "no leader reaches follower 'f3'"),
+        ({"edges": [["f1", "f2"], ["f2", "f3"], ["f3", "f4"]], "directed": True,
+          "pins": {"f1": {"L": 1.0}}}, "undirected"),
+    ],
+)  # fmt: skip
+def test_assumption_3_5(tmp_path, network: dict, reason: str) -> None:
+    p = variant(tmp_path, network=network)
+    with pytest.raises(ScenarioError) as err:
+        load(p)
+    assert str(err.value).startswith(f"{p}: network: ") and reason in str(err.value)
