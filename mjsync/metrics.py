@@ -18,6 +18,13 @@ with position and angle coordinates: the ships) also report
     max_force_norm        max_{t, i} ||u_i,pos|| (N), the effort window
     max_moment            max_{t, i} |u_i,angle| (N m)
 
+and a containment law (Chapter 3) reports, on the plant's positions (all coordinates for a
+plant without), over the last 10 s by default
+
+    hull_distance         max_{t, i} distance from q_i to the convex hull of the leaders' q_l
+    equilibrium_distance  max_{t, i} ||q_i - q_i*||, q* = (L_F + B)^-1 W q_L the containment
+                          equilibrium (E_1 = 0 in (3-4)), W the pin weights
+
 All are computed on the control-step samples (the sampled trajectory of the seed). Windows are
 closed intervals. A metric whose window holds no sample (a run that diverged earlier) is NaN,
 written as null in metrics.json, and fails every check on it.
@@ -32,6 +39,8 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from mjsync import geometry
+from mjsync.graph import Graph
 from mjsync.plants.base import Plant
 from mjsync.runner import Result
 from mjsync.scenario import CheckSpec
@@ -143,15 +152,56 @@ def contacts(result: Result, window: tuple[float, float], world: World) -> float
     return float(contact_counts(result, window, world).sum())
 
 
+def hull_distance(result: Result, window: tuple[float, float], coords: Sequence[int]) -> float:
+    mask = window_mask(result.t, window)
+    if not mask.any():
+        return math.nan
+    c = list(coords)
+    return float(
+        geometry.hull_distance(result.q_leaders[mask][..., c], result.q[mask][..., c]).max()
+    )
+
+
+def equilibrium(graph: Graph, q_leaders: np.ndarray) -> np.ndarray:
+    """q* (..., N, m) = (L_F + B)^-1 W q_L for leaders' q_L (..., L, m)."""
+    n = len(graph.followers)
+    A = np.zeros((n, n))
+    np.add.at(A, (graph.receivers, graph.senders), -graph.a)
+    np.add.at(A, (graph.receivers, graph.receivers), graph.a)
+    np.add.at(A, (graph.pin_receivers, graph.pin_receivers), graph.b)
+    W = np.zeros((n, len(graph.leaders)))
+    np.add.at(W, (graph.pin_receivers, graph.pin_leaders), graph.b)
+    return np.linalg.solve(A, W) @ q_leaders
+
+
+def equilibrium_distance(
+    result: Result, window: tuple[float, float], coords: Sequence[int], graph: Graph
+) -> float:
+    mask = window_mask(result.t, window)
+    if not mask.any():
+        return math.nan
+    c = list(coords)
+    gap = result.q[mask][..., c] - equilibrium(graph, result.q_leaders[mask])[..., c]
+    return float(np.linalg.norm(gap, axis=-1).max())
+
+
 def compute(
     result: Result,
     windows: Mapping[str, tuple[float, float]],
     plant: Plant | None = None,
     world: World | None = None,
+    graph: Graph | None = None,
 ) -> dict[str, object]:
     """Every metric of the run; a vehicle's (`plant` with positions and angles) too, and its
-    contacts when the `world` is given (else null)."""
+    contacts when the `world` is given (else null); a containment law's with the `graph`."""
     out: dict[str, object] = {name: fn(result, windows[name]) for name, fn in METRICS.items()}
+    if plant is not None and "hull_distance" in windows:
+        coords = plant.position_coords or tuple(range(plant.m))
+        out["hull_distance"] = hull_distance(result, windows["hull_distance"], coords)
+        out["equilibrium_distance"] = (
+            math.nan if graph is None
+            else equilibrium_distance(result, windows["equilibrium_distance"], coords, graph)
+        )  # fmt: skip
     if plant is not None and "formation_error_pos" in windows:
         pos, ang = plant.position_coords, plant.angle_coords
         out["formation_error_pos"] = formation_error_pos(

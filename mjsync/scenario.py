@@ -41,10 +41,18 @@ FORMATION_METRICS = (
 VECTOR_METRICS = ("max_abs_u",)  # one value per coordinate
 
 
-def metric_names(plant: Plant) -> tuple[str, ...]:
-    """The metrics a run of this plant reports."""
+CONTAINMENT_METRICS = ("hull_distance", "equilibrium_distance")  # of a containment law
+
+
+def metric_names(plant: Plant, controller: str | None = None) -> tuple[str, ...]:
+    """The metrics a run of this plant (and controller type) reports."""
     vehicle = bool(plant.position_coords) and bool(plant.angle_coords)
-    return METRIC_NAMES + (FORMATION_METRICS if vehicle else ())
+    contained = controller in CONTROLLERS and CONTROLLERS[controller].containment
+    return (
+        METRIC_NAMES
+        + (FORMATION_METRICS if vehicle else ())
+        + (CONTAINMENT_METRICS if contained else ())
+    )
 
 
 class ScenarioError(Exception):
@@ -364,7 +372,7 @@ def parse(raw: Any, file: Path) -> Scenario:
 def default_windows(duration: float) -> dict[str, tuple[float, float]]:
     """J over [2, T] (the seed's (2-37) on [2, 10]); efforts over [0.2, T] (Sec. 2.4);
     final tracking error over the last second; formation errors over the last 5 s;
-    separation and contacts over the whole run."""
+    separation and contacts over the whole run; containment over the last 10 s."""
     effort = (min(0.2, duration / 50), duration)
     last5 = (max(0.0, duration - 5.0), duration)
     return {
@@ -378,6 +386,8 @@ def default_windows(duration: float) -> dict[str, tuple[float, float]]:
         "contacts": (0.0, duration),
         "max_force_norm": effort,
         "max_moment": effort,
+        "hull_distance": (max(0.0, duration - 10.0), duration),
+        "equilibrium_distance": (max(0.0, duration - 10.0), duration),
     }
 
 
@@ -569,7 +579,7 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
 
     T = spec.time.duration
     windows = default_windows(T)
-    known_metrics = metric_names(plant)
+    known_metrics = metric_names(plant, ctl.type)
     windows = {k: v for k, v in windows.items() if k in known_metrics}
     for name, ws in spec.metrics.items():
         if name not in known_metrics:

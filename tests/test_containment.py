@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 import yaml
 
+from mjsync import metrics as met
 from mjsync.runner import Runner
 from mjsync.scenario import ScenarioError, load
 
@@ -50,6 +51,15 @@ def test_still_leaders_give_the_containment_equilibrium(tmp_path) -> None:
     # and q* is inside the leaders' hull: a convex combination of them (Lemma 3.1)
     lo, hi = res.q_leaders[-1].min(axis=0), res.q_leaders[-1].max(axis=0)
     assert np.all(qstar >= lo - 1e-12) and np.all(qstar <= hi + 1e-12)
+    # the run's metrics say the same (their own q*, the leaders' segment as the hull)
+    np.testing.assert_allclose(met.equilibrium(loaded.graph, res.q_leaders[-1]), qstar)
+    values = met.compute(res, loaded.windows, loaded.plant, graph=loaded.graph)
+    assert loaded.windows["hull_distance"] == (0.0, 10.0)
+    late = met.compute(res, {**loaded.windows, "hull_distance": (9.0, 10.0),
+                             "equilibrium_distance": (9.0, 10.0)}, loaded.plant,
+                       graph=loaded.graph)  # fmt: skip
+    assert values["equilibrium_distance"] > 0.1 and late["equilibrium_distance"] < 1e-4
+    assert late["hull_distance"] < 1e-4 < values["hull_distance"]
 
 
 @pytest.mark.parametrize(

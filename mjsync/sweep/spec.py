@@ -258,10 +258,10 @@ def _check_gains(file: Path, spec: SweepSpec, base: Loaded) -> None:
                     ) from None
 
 
-def _check_metrics(file: Path, spec: SweepSpec, plant: Plant) -> None:
+def _check_metrics(file: Path, spec: SweepSpec, plant: Plant, controller: str) -> None:
     """The cost and constraints name metrics a sample reports (a vehicle's too, except
     contacts: a sample is not replayed through collision detection)."""
-    names = [n for n in metric_names(plant) if n != "contacts"]
+    names = [n for n in metric_names(plant, controller) if n != "contacts"]
     known, m = ", ".join(names), plant.m
     if spec.cost not in names:
         raise ScenarioError(file, "cost", f"unknown metric '{spec.cost}' (metrics: {known})")
@@ -308,7 +308,7 @@ def load_sweep(path: str | Path, budget: int | None = None) -> Sweep:
     # validated spec as the user set it, which parses back to the same spec.
     base_raw = base.spec.model_dump(mode="json", exclude_unset=True)
     _check_gains(file, spec, base)
-    _check_metrics(file, spec, base.plant)
+    _check_metrics(file, spec, base.plant, base.spec.controller.type)
     size = None
     if spec.sampler == "grid":
         size = grid_size(spec)
