@@ -59,6 +59,15 @@ class Law:
         """One follower's gains as the G row (default: the model's fields in order)."""
         return [float(getattr(g, f)) for f in type(g).model_fields]
 
+    def diagonal(self, name: str, v: float | list[float]) -> list[float]:
+        """A diagonal gain as m numbers: one number for every coordinate, or one each."""
+        vals = v if isinstance(v, list) else [v] * self.m
+        if len(vals) != self.m:
+            raise ValueError(
+                f"{name}: needs one value or {self.m} (one per coordinate), got {len(vals)}"
+            )
+        return [float(x) for x in vals]
+
     def gain_array(self, gains: Sequence[Sequence[Gains]], bias: Array | None = None) -> Array:
         """(B, N, n_gains) from gains[b][i] (lane b, follower i); a formation law's rows end
         with its formation bias c_i (`formation_bias`, (N, m), zero when None)."""

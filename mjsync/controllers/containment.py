@@ -96,17 +96,9 @@ class Containment(Law):
     publish_kernel: ClassVar[object] = staticmethod(containment_publish)
     control_kernel: ClassVar[object] = staticmethod(containment_control)
 
-    def _diag(self, name: str, v: float | list[float]) -> list[float]:
-        vals = v if isinstance(v, list) else [v] * self.m
-        if len(vals) != self.m:
-            raise ValueError(
-                f"{name}: needs one value or {self.m} (one per coordinate), got {len(vals)}"
-            )
-        return [float(x) for x in vals]
-
     def gain_row(self, g: Gains) -> list[float]:
         assert isinstance(g, ContainmentGains)
-        return [*self._diag("k", g.k), *self._diag("chi", g.chi), g.alpha1, g.alpha2]
+        return [*self.diagonal("k", g.k), *self.diagonal("chi", g.chi), g.alpha1, g.alpha2]
 
     def n_state(self, gains: Sequence[Sequence[Gains]]) -> int:
         return 2 * self.m

@@ -103,10 +103,7 @@ class Rise(Law):
 
     def gain_row(self, g: Gains) -> list[float]:
         assert isinstance(g, RiseGains)
-        k = g.k if isinstance(g.k, list) else [g.k] * self.m
-        if len(k) != self.m:
-            raise ValueError(f"k: needs one value or {self.m} (one per coordinate), got {len(k)}")
-        return [*map(float, k), g.alpha1, g.alpha2, g.chi]
+        return [*self.diagonal("k", g.k), g.alpha1, g.alpha2, g.chi]
 
     def n_state(self, gains: Sequence[Sequence[Gains]]) -> int:
         return 3 * self.m + 1
