@@ -30,6 +30,9 @@ DiracDelta is dropped), abs(u)' = sign(u) u' with sign' = 0, min/max' = the deri
 least/greatest argument (of the first of tied ones), where(c, a, b)' = where(c, a', b'). A
 derivative larger than MAX_DERIVATIVE_NODES nodes is refused (those of long products grow fast).
 
+`parse` can also accept named variables beside t and ``rand()`` (for forces that depend on a
+plant's state; :mod:`mjsync.expr.affine` splits them into coefficients of t).
+
 Evaluation runs numpy code from one :func:`sympy.lambdify` per vector of expressions (numbers
 printed exactly), on an array of t (a float t is an array of one). A value that is not finite
 (``log(1 - t)`` from t = 1 on) is an :class:`ExprError` naming the entry, the expression and the

@@ -12,6 +12,7 @@ _MAX_EXACT_EXPONENT = 1024  # a power of a non-constant with a larger rational e
 _TINY = 1e-300  # a constant power smaller than this is taken as its float value
 
 T = sympy.Symbol("t", real=True)
+RAND = sympy.Symbol("rand", real=True)  # rand(): a uniform draw in [-1, 1] where allowed
 """The variable t of every expression."""
 
 _S = sympy.S

@@ -246,10 +246,19 @@ def _entry(item: object) -> Expr:
     raise ExprError(f"expected a string or a number, got {type(item).__name__} {item!r}")
 
 
-def parse(text: str, *, allow_internal: bool = False) -> Expr:
+def parse(
+    text: str,
+    *,
+    allow_internal: bool = False,
+    variables: Sequence[str] = (),
+    random: bool = False,
+) -> Expr:
     """Parse `text` into an :class:`Expr`; raise :class:`ExprError` if it is not allowed.
 
     `allow_internal` also accepts the internal function ``sign`` (of derivatives of ``abs``), so
-    that ``str()`` of any derivative re-parses.
+    that ``str()`` of any derivative re-parses. `variables` are names allowed beside t (real
+    symbols of those names, e.g. a plant's body velocities), `random` allows ``rand()`` (the
+    symbol `RAND`: a uniform draw in [-1, 1], made by whoever evaluates the expression).
     """
-    return Expr(_parse_sympy(text, allow_internal), text)
+    syms = {v: sympy.Symbol(v, real=True) for v in variables}
+    return Expr(_parse_sympy(text, allow_internal, syms, random), text)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import ast
 import math
 import warnings
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from typing import Any
 
 import sympy
@@ -18,6 +18,7 @@ from mjsync.expr.core import (
     _TINY,
     MAX_DEPTH,
     MAX_LENGTH,
+    RAND,
     ExprError,
     T,
     _one_line,
@@ -124,11 +125,20 @@ _Value = tuple[sympy.Expr, float | None]
 class _Converter:
     """Walks a Python expression tree, accepting only the whitelist, into a sympy expression."""
 
-    def __init__(self, src: str, offset: int, allow_internal: bool) -> None:
+    def __init__(
+        self,
+        src: str,
+        offset: int,
+        allow_internal: bool,
+        variables: Mapping[str, sympy.Symbol] | None = None,
+        random: bool = False,
+    ) -> None:
         self.src = src  # the stripped source given to ast.parse (one line)
         self.raw = src.encode("utf-8")
         self.offset = offset  # characters stripped from the left of the original text
         self.funcs = frozenset(_FUNCS) if allow_internal else USER_FUNCTIONS
+        self.variables = dict(variables or {})  # more names than t (a plant's state)
+        self.random = random  # rand() allowed
 
     def column(self, byte_offset: int) -> int:
         """1-based character column in the original text of a byte offset into `src`."""
@@ -229,11 +239,14 @@ class _Converter:
     def name(self, node: ast.Name) -> _Value:
         if node.id == "t":
             return T, None
+        if node.id in self.variables:
+            return self.variables[node.id], None
         if node.id in _CONSTANTS:
             return _CONSTANTS[node.id]
-        if node.id in self.funcs:
+        if node.id in self.funcs or (self.random and node.id == "rand"):
             raise self.fail(f"function '{node.id}' must be called", node.col_offset)
-        raise self.fail(f"unknown name '{node.id}' (only t, pi and e are allowed)", node.col_offset)
+        names = ", ".join(["t", *self.variables, "pi", "e"])
+        raise self.fail(f"unknown name '{node.id}' (allowed: {names})", node.col_offset)
 
     def binop(self, node: ast.BinOp, d: int) -> _Value:
         op = type(node.op)
@@ -300,6 +313,10 @@ class _Converter:
                 func.col_offset,
             )
         name = func.id
+        if name == "rand" and self.random:
+            if node.args or node.keywords:
+                raise self.fail("rand() takes no arguments", node.col_offset)
+            return RAND, None
         if name not in self.funcs:
             raise self.fail(f"unknown function '{name}'", func.col_offset)
         if node.keywords:
@@ -396,7 +413,12 @@ def _why(exc: BaseException) -> str:
     return f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__
 
 
-def _parse_sympy(text: str, allow_internal: bool) -> sympy.Expr:
+def _parse_sympy(
+    text: str,
+    allow_internal: bool,
+    variables: Mapping[str, sympy.Symbol] | None = None,
+    random: bool = False,
+) -> sympy.Expr:
     if not isinstance(text, str):
         raise ExprError(f"expected a string, got {type(text).__name__}")
     line = _one_line(text)
@@ -418,7 +440,7 @@ def _parse_sympy(text: str, allow_internal: bool) -> sympy.Expr:
         raise ExprError("expression too deeply nested", text=text) from None
     except ValueError as exc:  # e.g. a NUL character
         raise ExprError(f"invalid expression text ({exc})", text=text) from None
-    conv = _Converter(src, offset, allow_internal)
+    conv = _Converter(src, offset, allow_internal, variables, random)
     try:
         x = conv.value(tree.body)[0]
     except ExprError as exc:
