@@ -287,11 +287,17 @@ class Runner:
             [L.disturbances.get(i) for i in L.followers], self.dadr, tspec.dt, tspec.control_every
         )
         bound = L.spec.divergence.max_abs_state
+        body = (
+            [L.plant.body_disturbance(self.world, L.body_disturbances, L.spec.seed, tspec.dt,
+                                      tspec.control_every)]
+            if L.body_disturbances else []
+        )  # fmt: skip
         self.hooks: list[Hook] = [
             self.disturbance,
             FiniteControl(),
             StateBound(bound, self.qadr, self.dadr),
             *hooks,
+            *body,
             *L.plant.hooks(self.world),
         ]
         self._ran = self._stepped = False

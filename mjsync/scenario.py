@@ -23,6 +23,8 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 from mjsync.channels import AnyChannelSpec, ChannelSpec
 from mjsync.controllers import CONTROLLERS, Gains
 from mjsync.expr import ExprError, VectorExpr
+from mjsync.expr import parse as parse_expr
+from mjsync.expr.affine import affine
 from mjsync.expr.integrate import from_acceleration
 from mjsync.graph import Graph, GraphError, generate
 from mjsync.leaders import ExprTrajectory
@@ -170,6 +172,11 @@ class NetworkSpec(Strict):
 class DisturbanceSpec(Strict):
     type: Literal["expr"] = "expr"
     expr: list[Expr] = Field(min_length=1, description="d_i(t), enters M q'' + ... + d = u")
+    frame: Literal["generalized", "body"] = Field(
+        "generalized",
+        description="body: a body-frame wrench of a vehicle, affine in its body velocities, "
+        "rand() allowed",
+    )
 
 
 class LinkSpec(Strict):
@@ -255,6 +262,7 @@ class Loaded:
     qd0: dict[str, np.ndarray]
     leaders: dict[str, ExprTrajectory]
     disturbances: dict[str, VectorExpr]
+    body_disturbances: dict[str, BodyForce]  # body-frame wrenches of vehicles, by follower
     graph: Graph
     offsets: dict[str, np.ndarray]  # q_diL (m,) of every follower (zeros: synchronization)
     links: dict[tuple[str, str], ChannelSpec]  # (sender, receiver) -> its channel model
@@ -402,6 +410,36 @@ def _vector(file: Path, path: str, texts: list[Expr], m: int) -> VectorExpr:
         raise ScenarioError(file, path, str(e)) from None
 
 
+@dataclass(frozen=True)
+class BodyForce:
+    """A body-frame wrench c_0 + sum_k c_k nu_k per entry: `texts` as written, `c0` (n,) and
+    `coefs` (n, len(velocities)) sympy expressions of t and rand (`mjsync.expr.affine`)."""
+
+    texts: tuple[str, ...]
+    c0: tuple[Any, ...]
+    coefs: tuple[tuple[Any, ...], ...]
+
+
+def _body_force(file: Path, path: str, d: DisturbanceSpec, plant: Plant) -> BodyForce:
+    names = plant.body_velocities
+    if not names:
+        raise ScenarioError(file, f"{path}.frame", f"the {plant.kind} plant has no body frame")
+    if len(d.expr) != plant.m:
+        raise ScenarioError(file, f"{path}.expr", f"needs {plant.m} expressions (a wrench)")
+    c0, coefs = [], []
+    for k, item in enumerate(d.expr):
+        try:
+            e = parse_expr(item, variables=names, random=True) if isinstance(item, str) else None
+            if e is None:
+                e = VectorExpr.from_strings([item]).exprs[0]
+            a, cs = affine(e, names)
+        except ExprError as exc:
+            raise ScenarioError(file, f"{path}.expr", str(exc.with_index(k))) from None
+        c0.append(a)
+        coefs.append(tuple(cs))
+    return BodyForce(tuple(str(x) for x in d.expr), tuple(c0), tuple(coefs))
+
+
 def _trajectory(file: Path, path: str, tr: TrajectorySpec, m: int) -> ExprTrajectory:
     """A leader's trajectory: its expressions, or its start and acceleration integrated."""
     if (tr.expr is None) == (tr.acceleration is None):
@@ -522,14 +560,21 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
     except GraphError as e:
         raise fail("network", str(e)) from None
 
-    disturbances = {}
+    disturbances: dict[str, VectorExpr] = {}
+    body: dict[str, BodyForce] = {}
     for i, d in spec.disturbance.items():
         if i != ALL and i not in known:
             raise fail(f"disturbance.{i}", f"unknown follower '{i}' (followers: {fol_list})")
-        disturbances[i] = _vector(file, f"disturbance.{i}.expr", d.expr, m)
-    if ALL in disturbances:
-        every = disturbances.pop(ALL)
-        disturbances = {i: disturbances.get(i, every) for i in names}
+        if d.frame == "generalized":
+            disturbances[i] = _vector(file, f"disturbance.{i}.expr", d.expr, m)
+        else:
+            body[i] = _body_force(file, f"disturbance.{i}", d, plant)
+    for table in (disturbances, body):
+        if ALL in table:
+            every = table.pop(ALL)
+            for i in names:
+                if i not in disturbances and i not in body:
+                    table[i] = every  # type: ignore[assignment]
     links = _links(spec, graph, file)
 
     ctl = spec.controller
@@ -613,8 +658,8 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
     if spec.time.dt * spec.time.control_every > T:
         raise fail("time", "control period dt * control_every exceeds the duration")
     return Loaded(
-        spec, file, plant, params, q0, qd0, leaders, disturbances, graph, offsets, links, gains,
-        windows,
+        spec, file, plant, params, q0, qd0, leaders, disturbances, body, graph, offsets, links,
+        gains, windows,
     )  # fmt: skip
 
 

@@ -62,6 +62,8 @@ class Plant(ABC):
     shared_frame: ClassVar[bool] = False
     gravity: ClassVar[bool] = True  # False: MuJoCo's gravity off (the plant's hook models it)
     rk4: ClassVar[bool] = True  # False: its hooks' forces, set once a step, would be stale in RK4
+    # names of the body velocities a body-frame disturbance may use (none: no body frame)
+    body_velocities: ClassVar[tuple[str, ...]] = ()
     hull_geoms: ClassVar[tuple[str, ...]] = ()  # geoms that collide when plant.contacts is on
     # coordinates that are positions (m) and angles (rad), for the formation metrics
     position_coords: ClassVar[tuple[int, ...]] = ()
@@ -103,6 +105,13 @@ class Plant(ABC):
     def hooks(self, world: World) -> list[Hook]:
         """Plant-side forces applied before every physics step; none for a rigid arm."""
         return []
+
+    def body_disturbance(
+        self, world: World, forces: dict, seed: int, dt: float, n_sub: int
+    ) -> Hook:
+        """The hook applying body-frame disturbances (`Loaded.body_disturbances`) at physics
+        step dt, n_sub physics steps per control step."""
+        raise NotImplementedError(f"the {self.kind} plant has no body-frame disturbances")
 
     def world_position(self, q: np.ndarray) -> np.ndarray:
         """(..., 3) MuJoCo world position of the origin of an agent at coordinates q (..., m) of

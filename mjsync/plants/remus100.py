@@ -47,8 +47,10 @@ from typing import TYPE_CHECKING, ClassVar
 
 import numba
 import numpy as np
+import sympy
 from pydantic import Field
 
+from mjsync.expr.core import RAND, T
 from mjsync.loop.abi import HOOK
 from mjsync.loop.hooks import Hook, Stage
 from mjsync.plants.base import AgentElements, Plant, PlantParams
@@ -64,6 +66,7 @@ from mjsync.plants.hydro import (
     body_acceleration,
     kirchhoff,
 )
+from mjsync.rng import stream
 
 if TYPE_CHECKING:
     from mjsync.world import World
@@ -251,6 +254,104 @@ class Hydrodynamics6(Hook):
         return self.fdata, self.idata
 
 
+@numba.njit(HOOK, cache=True)
+def _body_disturbance_6dof(k, j, t, lane, qpos, qvel, qfrc, nbad, u, fdata, idata):
+    """qfrc -= J^T d_b with d_b = sum of the terms coef(t, rand) * (1 or nu_var) per entry;
+    fdata: this chunk's coefficient table (physics steps, terms); idata = [qadr (N*6) |
+    dadr (N*6) | n_terms | (agent, entry, var) per term, grouped by agent]."""
+    n_ag = u.shape[0]
+    base = 12 * n_ag
+    n_terms = idata[base]
+    term = 0
+    while term < n_terms:
+        i = idata[base + 1 + 3 * term]
+        qa, da = 6 * i, 6 * n_ag + 6 * i
+        phi, theta, psi = qpos[idata[qa + 3]], qpos[idata[qa + 4]], qpos[idata[qa + 5]]
+        Rm = _rotation(phi, theta, psi)
+        sf, cf = math.sin(phi), math.cos(phi)
+        st, ct = math.sin(theta), math.cos(theta)
+        pd0, pd1, pd2 = qvel[idata[da]], qvel[idata[da + 1]], qvel[idata[da + 2]]
+        fd, td, sd = qvel[idata[da + 3]], qvel[idata[da + 4]], qvel[idata[da + 5]]
+        nu = (Rm[0] * pd0 + Rm[3] * pd1 + Rm[6] * pd2, Rm[1] * pd0 + Rm[4] * pd1 + Rm[7] * pd2,
+              Rm[2] * pd0 + Rm[5] * pd1 + Rm[8] * pd2, fd - sd * st,
+              td * cf + sd * ct * sf, -td * sf + sd * ct * cf)  # fmt: skip
+        d0 = d1 = d2 = d3 = d4 = d5 = 0.0
+        while term < n_terms and idata[base + 1 + 3 * term] == i:
+            e, var = idata[base + 2 + 3 * term], idata[base + 3 + 3 * term]
+            v = fdata[j, term] * (1.0 if var < 0 else nu[var])
+            if e == 0:
+                d0 += v
+            elif e == 1:
+                d1 += v
+            elif e == 2:
+                d2 += v
+            elif e == 3:
+                d3 += v
+            elif e == 4:
+                d4 += v
+            else:
+                d5 += v
+            term += 1
+        # the disturbance enters the left side (M nu' + ... + d = tau): apply -J^T d_b
+        for c in range(3):
+            qfrc[idata[da + c]] -= Rm[3 * c] * d0 + Rm[3 * c + 1] * d1 + Rm[3 * c + 2] * d2
+        qfrc[idata[da + 3]] -= d3
+        qfrc[idata[da + 4]] -= cf * d4 - sf * d5
+        qfrc[idata[da + 5]] -= -st * d3 + ct * sf * d4 + ct * cf * d5
+    return 0
+
+
+class BodyDisturbance6(Hook):
+    """Body-frame disturbances d_b(t, nu, rand) of the seed's Sec. 3.4, before every physics
+    step, ahead of the hydrodynamics (which then read them as applied forces). rand() is drawn
+    per physics step from the scenario's stream ("disturbance", agent, entry); the draws of a
+    step are kept, so a chunk asked again after an early return gets the same numbers."""
+
+    stage: ClassVar[Stage] = "before_substep"
+    kernel: ClassVar[object] = staticmethod(_body_disturbance_6dof)
+
+    def __init__(self, world: World, forces: dict, seed: int, dt: float, n_sub: int) -> None:
+        self.dt, self.n_sub = dt, n_sub
+        terms, fns, rand_of = [], [], []
+        self.streams: list[np.random.Generator] = []
+        for i, slot in enumerate(world.agents):
+            force = forces.get(slot.name)
+            if force is None:
+                continue
+            for e in range(6):
+                parts = [(-1, force.c0[e]), *enumerate(force.coefs[e])]
+                rand_col = -1
+                for var, c in parts:
+                    if c == 0:
+                        continue
+                    if c.has(RAND) and rand_col < 0:
+                        rand_col = len(self.streams)
+                        self.streams.append(stream(seed, "disturbance", slot.name, str(e)))
+                    terms.append((i, e, var))
+                    fns.append(sympy.lambdify((T, RAND), c, modules="numpy"))
+                    rand_of.append(rand_col)
+        self.terms, self.fns, self.rand_of = terms, fns, rand_of
+        self.draws = np.zeros((0, len(self.streams)))
+        qd = np.concatenate([world.qadr.reshape(-1), world.dadr.reshape(-1)])
+        flat = [v for tr in terms for v in tr]
+        self.idata = np.concatenate([qd, [len(terms)], flat]).astype(np.int64)
+
+    def _rand(self, s0: int, s1: int) -> np.ndarray:
+        if len(self.draws) < s1:
+            new = [g.uniform(-1.0, 1.0, s1 - len(self.draws)) for g in self.streams]
+            self.draws = np.concatenate([self.draws, np.array(new).reshape(len(new), -1).T])
+        return self.draws[s0:s1]
+
+    def data(self, k0: int, k1: int) -> tuple[np.ndarray, np.ndarray]:
+        s0, s1 = k0 * self.n_sub, k1 * self.n_sub
+        t = np.arange(s0, s1) * self.dt
+        R = self._rand(s0, s1)
+        table = np.zeros((max(s1 - s0, 1), max(len(self.terms), 1)))
+        for c, (fn, rc) in enumerate(zip(self.fns, self.rand_of, strict=True)):
+            table[: s1 - s0, c] = fn(t, R[:, rc] if rc >= 0 else 0.0)
+        return table, self.idata
+
+
 class Remus100(Plant):
     kind: ClassVar[str] = "remus100"
     coords: ClassVar[tuple[str, ...]] = ("x", "y", "z", "phi", "theta", "psi")
@@ -263,6 +364,7 @@ class Remus100(Plant):
     rk4: ClassVar[bool] = False  # the hydrodynamics are applied once per physics step
     gravity: ClassVar[bool] = False  # weight and buoyancy are the hook's g(eta)
     hull_geoms: ClassVar[tuple[str, ...]] = ("hull", "nose", "tail")
+    body_velocities: ClassVar[tuple[str, ...]] = ("u", "v", "w", "p", "q", "r")
     position_coords: ClassVar[tuple[int, ...]] = (0, 1, 2)
     angle_coords: ClassVar[tuple[int, ...]] = (3, 4, 5)
 
@@ -287,6 +389,11 @@ class Remus100(Plant):
             )
         hull.mass, hull.ipos, hull.inertia = params.m, [0.0, 0.0, params.zg], inertia
         hull.explicitinertial = True
+
+    def body_disturbance(
+        self, world: World, forces: dict, seed: int, dt: float, n_sub: int
+    ) -> Hook:
+        return BodyDisturbance6(world, forces, seed, dt, n_sub)
 
     def world_position(self, q: np.ndarray) -> np.ndarray:
         """North-east-down (x, y, z) is MuJoCo's (x, -y, -z) (the frame turned by pi about x)."""
