@@ -13,6 +13,7 @@ Cases (us per control step; for lanes, per lane):
                             scenario and build the Runner (world, arrays)
     ch2_formation_ships     4 CyberShip II (hydrodynamics hook at every physics step), the 30 s
     scale_formation_ships_32  32 ships on a ring, B = 1, the scenario's 30 s
+    ch3_containment_auvs    5 REMUS 100 AUVs, 4 leaders, body-frame disturbances, 20 s of the 100
 
 `bare_us` is a Python loop of `mujoco.mj_step` on the same compiled model (same integrator and
 time step) from the scenario's initial state, `loop_us` mjsync's whole loop (chunks, tables of
@@ -118,7 +119,7 @@ def build_times(make, repeats: int) -> dict:
 
 CASES = ("ch2_sync_rise", "ch2_sync_rise+record", "ch2_sync_rise@32",
          "scale_ring_arms_256", "scale_ring_arms_1024", "ch2_formation_ships",
-         "scale_formation_ships_32")  # fmt: skip
+         "scale_formation_ships_32", "ch3_containment_auvs")  # fmt: skip
 
 
 def main() -> None:
@@ -143,6 +144,9 @@ def main() -> None:
             rec.update(build_times(lambda: ring(1024), args.repeats))
         elif name in ("ch2_formation_ships", "scale_formation_ships_32"):
             rec = case(name, load(resolve_scenario(name)), 1, False, args.repeats)
+        elif name == "ch3_containment_auvs":
+            rec = case(name, with_duration(load(resolve_scenario(name)), 20.0), 1, False,
+                       args.repeats)  # fmt: skip
         else:
             sys.exit(f"unknown case {name!r} (cases: {', '.join(CASES)})")
         out.append(rec)

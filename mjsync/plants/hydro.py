@@ -194,3 +194,42 @@ def planar_acceleration(f, r, mi, nu0, nu1, nu2, h0, h1, h2):
         f[r, mi + 3] * g0 + f[r, mi + 4] * g1 + f[r, mi + 5] * g2,
         f[r, mi + 6] * g0 + f[r, mi + 7] * g1 + f[r, mi + 8] * g2,
     )
+
+
+@numba.njit(cache=True, inline="always")
+def spatial_acceleration(f, r, mi, nu, h):
+    """nu' = M^-1 (h - C(nu) nu) (a 6-tuple) of a six-dof craft whose `Craft.inertia_row` is at
+    f[r, mi:], nu and h = tau - D(nu) nu - g 6-tuples (the plant evaluates its damping and
+    restoring forces in closed form); Kirchhoff's C, no memory but the row."""
+    mm = mi + 36
+    a = (
+        f[r, mm] * nu[0] + f[r, mm + 1] * nu[1] + f[r, mm + 2] * nu[2]
+        + f[r, mm + 3] * nu[3] + f[r, mm + 4] * nu[4] + f[r, mm + 5] * nu[5],
+        f[r, mm + 6] * nu[0] + f[r, mm + 7] * nu[1] + f[r, mm + 8] * nu[2]
+        + f[r, mm + 9] * nu[3] + f[r, mm + 10] * nu[4] + f[r, mm + 11] * nu[5],
+        f[r, mm + 12] * nu[0] + f[r, mm + 13] * nu[1] + f[r, mm + 14] * nu[2]
+        + f[r, mm + 15] * nu[3] + f[r, mm + 16] * nu[4] + f[r, mm + 17] * nu[5],
+        f[r, mm + 18] * nu[0] + f[r, mm + 19] * nu[1] + f[r, mm + 20] * nu[2]
+        + f[r, mm + 21] * nu[3] + f[r, mm + 22] * nu[4] + f[r, mm + 23] * nu[5],
+        f[r, mm + 24] * nu[0] + f[r, mm + 25] * nu[1] + f[r, mm + 26] * nu[2]
+        + f[r, mm + 27] * nu[3] + f[r, mm + 28] * nu[4] + f[r, mm + 29] * nu[5],
+        f[r, mm + 30] * nu[0] + f[r, mm + 31] * nu[1] + f[r, mm + 32] * nu[2]
+        + f[r, mm + 33] * nu[3] + f[r, mm + 34] * nu[4] + f[r, mm + 35] * nu[5],
+    )  # fmt: skip
+    c = kirchhoff(nu, a)
+    g0, g1, g2 = h[0] - c[0], h[1] - c[1], h[2] - c[2]
+    g3, g4, g5 = h[3] - c[3], h[4] - c[4], h[5] - c[5]
+    return (
+        f[r, mi] * g0 + f[r, mi + 1] * g1 + f[r, mi + 2] * g2
+        + f[r, mi + 3] * g3 + f[r, mi + 4] * g4 + f[r, mi + 5] * g5,
+        f[r, mi + 6] * g0 + f[r, mi + 7] * g1 + f[r, mi + 8] * g2
+        + f[r, mi + 9] * g3 + f[r, mi + 10] * g4 + f[r, mi + 11] * g5,
+        f[r, mi + 12] * g0 + f[r, mi + 13] * g1 + f[r, mi + 14] * g2
+        + f[r, mi + 15] * g3 + f[r, mi + 16] * g4 + f[r, mi + 17] * g5,
+        f[r, mi + 18] * g0 + f[r, mi + 19] * g1 + f[r, mi + 20] * g2
+        + f[r, mi + 21] * g3 + f[r, mi + 22] * g4 + f[r, mi + 23] * g5,
+        f[r, mi + 24] * g0 + f[r, mi + 25] * g1 + f[r, mi + 26] * g2
+        + f[r, mi + 27] * g3 + f[r, mi + 28] * g4 + f[r, mi + 29] * g5,
+        f[r, mi + 30] * g0 + f[r, mi + 31] * g1 + f[r, mi + 32] * g2
+        + f[r, mi + 33] * g3 + f[r, mi + 34] * g4 + f[r, mi + 35] * g5,
+    )  # fmt: skip

@@ -56,15 +56,12 @@ from mjsync.loop.hooks import Hook, Stage
 from mjsync.plants.base import AgentElements, Plant, PlantParams
 from mjsync.plants.hydro import (
     A6,
-    NU,
-    NUDOT,
     RHS,
     SCRATCH,
-    TAU,
     Craft,
     DampingTerm,
-    body_acceleration,
     kirchhoff,
+    spatial_acceleration,
 )
 from mjsync.rng import stream
 
@@ -153,8 +150,26 @@ def restoring(p: AuvParams, phi: float, theta: float) -> np.ndarray:
                      p.zg * p.W * st, 0.0])  # fmt: skip
 
 
-# fdata row of a vehicle: [W - B | z_g W | M_RB (36) | Craft.row]
-RB, CRAFT = 2, 38
+DRAG = ("X_uu", "Y_vv", "Y_rr", "Z_ww", "Z_qq", "K_pp", "M_ww", "M_qq", "N_vv", "N_rr")
+# fdata row of a vehicle: [W - B | z_g W | M_RB (36) | the DRAG derivatives | Craft.inertia_row]
+RB, DR = 2, 38
+CRAFT = DR + len(DRAG)
+
+
+@numba.njit(cache=True, inline="always")
+def drag_times(f, i, nu):
+    """D(nu) nu of the quadratic drag, the derivatives at f[i, DR:] in `DRAG` order."""
+    o = DR
+    u, v, w, p, q, r = nu
+    au, av, aw, ap, aq, ar = abs(u) * u, abs(v) * v, abs(w) * w, abs(p) * p, abs(q) * q, abs(r) * r
+    return (
+        -f[i, o] * au,
+        -(f[i, o + 1] * av + f[i, o + 2] * ar),
+        -(f[i, o + 3] * aw + f[i, o + 4] * aq),
+        -f[i, o + 5] * ap,
+        -(f[i, o + 6] * aw + f[i, o + 7] * aq),
+        -(f[i, o + 8] * av + f[i, o + 9] * ar),
+    )
 
 
 @numba.njit(cache=True, inline="always")
@@ -185,12 +200,10 @@ def _hydrodynamics_6dof(k, j, t, lane, qpos, qvel, qfrc, nbad, u, fdata, idata):
         pd0, pd1, pd2 = qvel[idata[da]], qvel[idata[da + 1]], qvel[idata[da + 2]]
         fd, td, sd = qvel[idata[da + 3]], qvel[idata[da + 4]], qvel[idata[da + 5]]
         # nu = J q': v = R^T p', omega = T^-1 eta_2'
-        for c in range(3):
-            fdata[w, NU + c] = Rm[c] * pd0 + Rm[3 + c] * pd1 + Rm[6 + c] * pd2
-        fdata[w, NU + 3] = fd - sd * st
-        fdata[w, NU + 4] = td * cf + sd * ct * sf
-        fdata[w, NU + 5] = -td * sf + sd * ct * cf
-        # body wrench of u + f: R^T Q_lin, T^T Q_ang; minus the restoring forces g(eta)
+        v = (Rm[0] * pd0 + Rm[3] * pd1 + Rm[6] * pd2, Rm[1] * pd0 + Rm[4] * pd1 + Rm[7] * pd2,
+             Rm[2] * pd0 + Rm[5] * pd1 + Rm[8] * pd2, fd - sd * st,
+             td * cf + sd * ct * sf, -td * sf + sd * ct * cf)  # fmt: skip
+        # body wrench of u + f: R^T Q_lin, T^T Q_ang; minus drag and restoring forces g(eta)
         Q0, Q1, Q2 = (
             u[i, 0] + qfrc[idata[da]],
             u[i, 1] + qfrc[idata[da + 1]],
@@ -203,22 +216,23 @@ def _hydrodynamics_6dof(k, j, t, lane, qpos, qvel, qfrc, nbad, u, fdata, idata):
         )
         wb, zw = fdata[i, 0], fdata[i, 1]
         tt = st / ct
-        g = (wb * st, -wb * ct * sf, -wb * ct * cf, zw * ct * sf, zw * st, 0.0)
-        for c in range(3):
-            fdata[w, TAU + c] = Rm[c] * Q0 + Rm[3 + c] * Q1 + Rm[6 + c] * Q2 - g[c]
-        fdata[w, TAU + 3] = Q3 - g[3]
-        fdata[w, TAU + 4] = sf * tt * Q3 + cf * Q4 + sf / ct * Q5 - g[4]
-        fdata[w, TAU + 5] = cf * tt * Q3 - sf * Q4 + cf / ct * Q5 - g[5]
-        body_acceleration(fdata, i, CRAFT, w)
-        # body wrench MuJoCo's rigid body needs: M_RB nu' + C_RB(nu) nu (Kirchhoff), in TAU
-        v = (fdata[w, NU], fdata[w, NU + 1], fdata[w, NU + 2],
-             fdata[w, NU + 3], fdata[w, NU + 4], fdata[w, NU + 5])  # fmt: skip
+        dv = drag_times(fdata, i, v)
+        h = (
+            Rm[0] * Q0 + Rm[3] * Q1 + Rm[6] * Q2 - wb * st - dv[0],
+            Rm[1] * Q0 + Rm[4] * Q1 + Rm[7] * Q2 + wb * ct * sf - dv[1],
+            Rm[2] * Q0 + Rm[5] * Q1 + Rm[8] * Q2 + wb * ct * cf - dv[2],
+            Q3 - zw * ct * sf - dv[3],
+            sf * tt * Q3 + cf * Q4 + sf / ct * Q5 - zw * st - dv[4],
+            cf * tt * Q3 - sf * Q4 + cf / ct * Q5 - dv[5],
+        )
+        nd = spatial_acceleration(fdata, i, CRAFT, v, h)
+        # body wrench MuJoCo's rigid body needs: M_RB nu' + C_RB(nu) nu (Kirchhoff)
         for r in range(6):  # a = M_RB nu at RHS, f = M_RB nu' at A6 (scratch)
             s_nu, s_acc = 0.0, 0.0
             for c in range(6):
                 mrc = fdata[i, RB + 6 * r + c]
                 s_nu += mrc * v[c]
-                s_acc += mrc * fdata[w, NUDOT + c]
+                s_acc += mrc * nd[c]
             fdata[w, RHS + r] = s_nu
             fdata[w, A6 + r] = s_acc
         a = (fdata[w, RHS], fdata[w, RHS + 1], fdata[w, RHS + 2],
@@ -245,7 +259,8 @@ class Hydrodynamics6(Hook):
     kernel: ClassVar[object] = staticmethod(_hydrodynamics_6dof)
 
     def __init__(self, params: list[AuvParams], qadr: np.ndarray, dadr: np.ndarray) -> None:
-        rows = [[p.W - p.B, p.zg * p.W, *rigid_body(p).ravel(), *craft(p).row()] for p in params]
+        rows = [[p.W - p.B, p.zg * p.W, *rigid_body(p).ravel(), *(getattr(p, k) for k in DRAG),
+                 *craft(p).inertia_row()] for p in params]  # fmt: skip
         self.fdata = np.zeros((len(rows) + 1, max(len(rows[0]), SCRATCH)))
         self.fdata[:-1, : len(rows[0])] = rows
         self.idata = np.concatenate([qadr.reshape(-1), dadr.reshape(-1)]).astype(np.int64)
