@@ -10,7 +10,10 @@ beyond the bodies' poses (`mjsync.record`).
   visualizers only);
 * ``world/formation/slots`` -- the desired places q_L + q_diL, moving with the leader, and
   ``world/formation/gaps`` the segment from each agent to its slot;
-* ``world/leaders/<leader>/path`` -- the leader's whole path (static).
+* ``world/leaders/<leader>/path`` -- the leader's whole path (static);
+* ``world/leaders/hull`` -- with several leaders, the segments between every pair of them per
+  frame: the edges of their convex hull (a tetrahedron's, a triangle's), plus its diagonals
+  when four are coplanar.
 """
 
 from __future__ import annotations
@@ -91,6 +94,13 @@ def send(
         column("world/formation/gaps", rr.LineStrips3D, n, strips=_strips_per_frame(ends))
         rec.log("world/formation/gaps", rr.LineStrips3D.from_fields(radii=0.01,
                 colors=[GAP_RGBA]), static=True)  # fmt: skip
+    if len(leaders) > 1:
+        pos = np.stack(list(leaders.values()), axis=1)  # (F, L, 3)
+        pairs = [(a, b) for a in range(pos.shape[1]) for b in range(a + 1, pos.shape[1])]
+        ends = pos[:, pairs]  # (F, pairs, 2, 3)
+        column("world/leaders/hull", rr.LineStrips3D, len(pairs), strips=_strips_per_frame(ends))
+        rec.log("world/leaders/hull", rr.LineStrips3D.from_fields(radii=0.012,
+                colors=[PATH_RGBA]), static=True)  # fmt: skip
     for leader, path in rec_in.leader_paths.items():
         rec.log(f"world/leaders/{leader}/path", rr.LineStrips3D([np.asarray(path) + LIFT],
                 radii=0.02, colors=[PATH_RGBA]), static=True)  # fmt: skip
