@@ -233,7 +233,7 @@ def parser() -> argparse.ArgumentParser:
         "report",
         help="rerun a chapter of the seed, write OUT/<chapter>.md with figures (e.g. ch2)",
     )
-    rp.add_argument("chapter", help="chapter to report (known: ch2, ships)")
+    rp.add_argument("chapter", help="chapter to report (known: ch2, ships, auvs)")
     rp.add_argument("--out", default="reports", help="output folder (default reports/)")
     rp.add_argument(
         "--sweeps",

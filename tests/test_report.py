@@ -223,7 +223,7 @@ def test_report_leaves_the_sweep_folders_alone(built: dict) -> None:
 def test_unknown_chapter_exit_2_one_line(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
     assert cli.main(["report", "ch9", "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and "ch9" in err and "known: ch2" in err, err
+    assert err.count("\n") == 1 and "ch9" in err and "known: auvs, ch2" in err, err
     assert not (tmp_path / "o").exists()
     with pytest.raises(rp.UnknownChapter):
         rp.get_chapter("ch9")

@@ -7,6 +7,7 @@ write its comparison with the seed: `OUT/<chapter>.md` and the figures under `OU
     text.py      numbers, tables, paths and the commit as the reports print them
     ch2.py       Chapter 2, Sec. 2.4: Table 2-2 and Figs. 2-2 .. 2-5
     ships.py     Chapter 2, Sec. 2.5.2: Figs. 2-7, 2-8 and the ships' metrics
+    auvs.py      Chapter 3, Sec. 3.4: Figs. 3-2 to 3-4 and the containment metrics
 
 A chapter is an entry of `CHAPTERS`: its name, a title and the module whose
 `build(out, sweeps) -> Built` writes it. A later chapter adds a module and one entry; the
@@ -52,6 +53,12 @@ CHAPTERS: dict[str, Chapter] = {
             "Chapter 2, Sec. 2.5.2: formation control of four CyberShip II under decentralized "
             "RISE (Figs. 2-7, 2-8)",
             "mjsync.report.ships",
+        ),
+        Chapter(
+            "auvs",
+            "Chapter 3, Sec. 3.4: containment of five REMUS 100 AUVs by four leaders "
+            "(Figs. 3-2 to 3-4)",
+            "mjsync.report.auvs",
         ),
     )
 }
