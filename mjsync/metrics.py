@@ -16,7 +16,8 @@ with position and angle coordinates: the ships) also report
                           detection with the hulls made collidable, so it counts overlaps also
                           when contacts are off; NaN for a diverged run)
     max_force_norm        max_{t, i} ||u_i,pos|| (N), the effort window
-    max_moment            max_{t, i} |u_i,angle| (N m)
+    max_moment            max_{t, i} |u_i,angle| (N m), the largest entry
+    max_moment_norm       max_{t, i} ||u_i,angle|| (N m) (the same for one angle)
 
 and a containment law (Chapter 3) reports, on the plant's positions (all coordinates for a
 plant without), over the last 10 s by default
@@ -120,6 +121,10 @@ def max_moment(result: Result, window: tuple[float, float], ang: Sequence[int]) 
     return float(np.abs(u).max()) if u.size else math.nan
 
 
+def max_moment_norm(result: Result, window: tuple[float, float], ang: Sequence[int]) -> float:
+    return _max_norm(result.u[window_mask(result.t, window)][..., list(ang)])
+
+
 def contact_counts(result: Result, window: tuple[float, float], world: World) -> np.ndarray:
     """MuJoCo contacts between hull geoms of different agents at each control step in the
     window: the trajectory replayed through mj_collision on the world with its hulls made
@@ -216,6 +221,7 @@ def compute(
         )
         out["max_force_norm"] = max_force_norm(result, windows["max_force_norm"], pos)
         out["max_moment"] = max_moment(result, windows["max_moment"], ang)
+        out["max_moment_norm"] = max_moment_norm(result, windows["max_moment_norm"], ang)
     return out
 
 

@@ -13,6 +13,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
+from mjsync.controllers import CONTROLLERS
 from mjsync.runner import Result, Runner
 
 _EPOCH = (1980, 1, 1, 0, 0, 0)
@@ -82,9 +83,18 @@ def write_recording(path: Path, runner: Runner, result: Result) -> None:
         ghosts.append(record.GhostTrack(name=name, model=gm, xpos=xpos, xquat=xquat))
     xpos, xquat = poses(world.model, fr.qpos)
     k = slice(None, None, runner.loaded.spec.record.every)
-    vehicles = {}
+    vehicles: dict[str, Any] = {}
+    error = result.error
     if world.plant.shared_frame:
         vehicles = _vehicle_layers(runner, result, xpos)
+        vehicles["extra_series"] = _effort_norms(
+            world.plant, result, runner.loaded.spec.record.every
+        )
+    if CONTROLLERS[runner.loaded.spec.controller.type].containment:
+        from mjsync.metrics import equilibrium
+
+        error = equilibrium(graph, result.q_leaders) - result.q  # the containment error
+        vehicles["error_label"] = "containment error (q* - q)"
     rec_in = record.RecordingInput(
         name=result.name,
         model=world.model,
@@ -99,11 +109,24 @@ def write_recording(path: Path, runner: Runner, result: Result) -> None:
         pins=graph.pin_edges(),
         t=result.t[k],
         coord_names=result.coords,
-        error=result.error[k],
+        error=error[k],
         effort=result.u[k],
         **vehicles,
     )
     record.write_recording(path, rec_in)
+
+
+def _effort_norms(plant: Any, result: Result, every: int) -> dict[str, np.ndarray]:
+    """Force and moment norms per agent (Fig. 3-4), as extra recording series."""
+    k = slice(None, None, every)
+    pos, ang = list(plant.position_coords), list(plant.angle_coords)
+    force = np.linalg.norm(result.u[k][..., pos], axis=2)
+    moment = np.linalg.norm(result.u[k][..., ang], axis=2)
+    out = {}
+    for i, name in enumerate(result.agents):
+        out[f"force_norm/{name}"] = force[:, i]
+        out[f"moment_norm/{name}"] = moment[:, i]
+    return out
 
 
 def _vehicle_layers(runner: Runner, result: Result, xpos: np.ndarray) -> dict[str, Any]:

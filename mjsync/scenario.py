@@ -38,7 +38,7 @@ METRIC_NAMES = ("J", "max_u_norm", "max_abs_u", "final_tracking_error")
 # metrics of plants with position and angle coordinates (`Plant.position_coords`, ...)
 FORMATION_METRICS = (
     "formation_error_pos", "formation_error_yaw", "min_separation", "contacts",
-    "max_force_norm", "max_moment",
+    "max_force_norm", "max_moment", "max_moment_norm",
 )  # fmt: skip
 VECTOR_METRICS = ("max_abs_u",)  # one value per coordinate
 
@@ -394,6 +394,7 @@ def default_windows(duration: float) -> dict[str, tuple[float, float]]:
         "contacts": (0.0, duration),
         "max_force_norm": effort,
         "max_moment": effort,
+        "max_moment_norm": effort,
         "hull_distance": (max(0.0, duration - 10.0), duration),
         "equilibrium_distance": (max(0.0, duration - 10.0), duration),
     }

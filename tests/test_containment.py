@@ -62,6 +62,20 @@ def test_still_leaders_give_the_containment_equilibrium(tmp_path) -> None:
     assert late["hull_distance"] < 1e-4 < values["hull_distance"]
 
 
+def test_equilibrium_of_a_hand_computed_network() -> None:
+    """One follower between two leaders, pin weights 1 and 3: q* = (q_1 + 3 q_2) / 4; two
+    followers f1 - f2 (a = 2), f1 pinned to L1 (b = 1), f2 to L2 (b = 1): (L_F + B) =
+    [[3, -2], [-2, 3]], W q_L = (q_1, q_2), so q* = ((3 q_1 + 2 q_2) / 5, (2 q_1 + 3 q_2) / 5)."""
+    from mjsync.graph import Graph
+
+    one = Graph.build(["f"], ["L1", "L2"], [], {"f": {"L1": 1.0, "L2": 3.0}})
+    qL = np.array([[0.0, 4.0], [8.0, 0.0]])
+    np.testing.assert_allclose(met.equilibrium(one, qL), [[6.0, 1.0]])
+    two = Graph.build(["f1", "f2"], ["L1", "L2"], [("f1", "f2", 2.0)],
+                      {"f1": {"L1": 1.0}, "f2": {"L2": 1.0}})  # fmt: skip
+    np.testing.assert_allclose(met.equilibrium(two, qL), [[3.2, 2.4], [4.8, 1.6]])
+
+
 @pytest.mark.parametrize(
     ("network", "reason"),
     [

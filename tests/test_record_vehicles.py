@@ -63,6 +63,7 @@ def test_moving_layers(ship_run) -> None:
     assert "/world/agents/f1/hull/hull_bow" in static  # the hull drawn from its MJCF geoms
     assert temporal["/world/agents/f1/hull"] == frames  # and posed every frame
     assert "/plots/error/f4/psi" in temporal
+    assert "/plots/force_norm/f2" in temporal and "/plots/moment_norm/f3" in temporal
 
 
 def test_blueprint_titles_the_formation_error(ship_run) -> None:

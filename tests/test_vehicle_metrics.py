@@ -43,6 +43,8 @@ def test_formation_errors_separation_and_efforts() -> None:
     assert met.min_separation(r, (0.5, 0.5), (0, 1)) == pytest.approx(math.hypot(5, 3))
     assert met.max_force_norm(r, (0, 1), (0, 1)) == pytest.approx(10.0)
     assert met.max_moment(r, (0, 1), (2,)) == pytest.approx(7.0)
+    assert met.max_moment_norm(r, (0, 1), (0, 2)) == pytest.approx(math.hypot(1, 7))
+    assert met.max_moment(r, (0, 1), (0, 2)) == pytest.approx(7.0)
     assert math.isnan(met.formation_error_pos(r, (0.1, 0.2), (0, 1)))  # an empty window
 
 

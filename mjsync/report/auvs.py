@@ -24,7 +24,7 @@ ROWS = (
     ("min_separation", "m", "", "not reported (the vehicles are points)"),
     ("contacts", "contact points, summed over steps", "", "not modelled"),
     ("max_force_norm", "N", "", "'reasonable' (Fig. 3-4)"),
-    ("max_moment", "N m", "", "'reasonable' (Fig. 3-4)"),
+    ("max_moment_norm", "N m", "", "'reasonable' (Fig. 3-4)"),
 )
 
 
