@@ -197,6 +197,18 @@ class Graph:
                 f"(followers: {shown})"
             )
 
+    def containment_equilibrium(self, q_leaders: np.ndarray) -> np.ndarray:
+        """q* (..., N, m) = (L_F + B)^-1 W q_L for leaders' q_L (..., L, m): where E_1 = 0 in
+        the seed's (3-4), W the pin weights (N, L)."""
+        n = len(self.followers)
+        A = np.zeros((n, n))
+        np.add.at(A, (self.receivers, self.senders), -self.a)
+        np.add.at(A, (self.receivers, self.receivers), self.a)
+        np.add.at(A, (self.pin_receivers, self.pin_receivers), self.b)
+        W = np.zeros((n, len(self.leaders)))
+        np.add.at(W, (self.pin_receivers, self.pin_leaders), self.b)
+        return np.linalg.solve(A, W) @ q_leaders
+
     def check_assumption_3_5(self) -> None:
         """Raise GraphError unless the follower graph is undirected and a leader reaches every
         follower (the seed's Assumption 3.5: each connected component holds a pinned follower;

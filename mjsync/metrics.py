@@ -5,7 +5,8 @@
     max_abs_u             per coordinate: max_{t, i} |u_i,j(t)|        the effort bound of Sec. 2.4
     final_tracking_error  max_{t in [t1,t2]} max_i ||q_L - q_i||       the last second by default
 
-With formation offsets the error is q_L - q_i + q_diL (2-38) throughout. Vehicles (plants
+With formation offsets the error is q_L - q_i + q_diL (2-38) throughout; for a containment law
+it is q_i* - q_i, the distance to the containment equilibrium (Chapter 3). Vehicles (plants
 with position and angle coordinates: the ships) also report
 
     formation_error_pos   max_{t, i} ||(q_L - q_i + q_diL)_pos|| (m)   the last 5 s by default
@@ -168,15 +169,8 @@ def hull_distance(result: Result, window: tuple[float, float], coords: Sequence[
 
 
 def equilibrium(graph: Graph, q_leaders: np.ndarray) -> np.ndarray:
-    """q* (..., N, m) = (L_F + B)^-1 W q_L for leaders' q_L (..., L, m)."""
-    n = len(graph.followers)
-    A = np.zeros((n, n))
-    np.add.at(A, (graph.receivers, graph.senders), -graph.a)
-    np.add.at(A, (graph.receivers, graph.receivers), graph.a)
-    np.add.at(A, (graph.pin_receivers, graph.pin_receivers), graph.b)
-    W = np.zeros((n, len(graph.leaders)))
-    np.add.at(W, (graph.pin_receivers, graph.pin_leaders), graph.b)
-    return np.linalg.solve(A, W) @ q_leaders
+    """q* (..., N, m) = (L_F + B)^-1 W q_L for leaders' q_L (..., L, m) (`Graph`)."""
+    return graph.containment_equilibrium(q_leaders)
 
 
 def equilibrium_distance(

@@ -13,7 +13,6 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from mjsync.controllers import CONTROLLERS
 from mjsync.runner import Result, Runner
 
 _EPOCH = (1980, 1, 1, 0, 0, 0)
@@ -90,10 +89,7 @@ def write_recording(path: Path, runner: Runner, result: Result) -> None:
         vehicles["extra_series"] = _effort_norms(
             world.plant, result, runner.loaded.spec.record.every
         )
-    if CONTROLLERS[runner.loaded.spec.controller.type].containment:
-        from mjsync.metrics import equilibrium
-
-        error = equilibrium(graph, result.q_leaders) - result.q  # the containment error
+    if result.reference is not None:  # a containment law: Result.error is q* - q
         vehicles["error_label"] = "containment error (q* - q)"
     rec_in = record.RecordingInput(
         name=result.name,

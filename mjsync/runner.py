@@ -79,12 +79,15 @@ class Result:
     aborted: str | None
     loop_time_s: float
     steps: int  # physics steps taken
+    reference: np.ndarray | None = None  # (T, n_agents, m) what each agent should track, when
+    # not the first leader (a containment law: its equilibrium q*)
 
     @property
     def error(self) -> np.ndarray:
         """q_L - q_i + q_diL for every agent (T, n_agents, m), the (formation) tracking error of
-        (2-38); the first leader when there are several."""
-        e = self.q_leaders[:, :1, :] - self.q
+        (2-38); the first leader when there are several, or the `reference` when given."""
+        ref = self.reference if self.reference is not None else self.q_leaders[:, :1, :]
+        e = ref - self.q
         return e + self.offsets if np.any(self.offsets) else e
 
     def arrays(self, every: int = 1) -> dict[str, np.ndarray]:
@@ -446,6 +449,9 @@ class Runner:
                     self._keep(~hit)
                 k = k_next
         loop_time = time.perf_counter() - t0
+        reference = None
+        if self.law.containment:
+            reference = L.graph.containment_equilibrium(QL[: int(done.max())])
         D = self.disturbance.at_control_steps(int(done.max()))
         fr = None
         if record_frames and len(frames):
@@ -470,6 +476,7 @@ class Runner:
                 aborted=aborted[b],
                 loop_time_s=loop_time,
                 steps=int(steps[b]),
+                reference=None if reference is None else reference[: done[b]],
             )
             for b in range(B)
         ]

@@ -41,6 +41,8 @@ metrics:
 checks:
   - {metric: hull_distance, max: 0.005}         # m; measured 1.1e-5
   - {metric: equilibrium_distance, max: 0.01}   # m; measured 7.5e-5
+  # not checked: yaw. It swings 0.4 to 2.0 rad from the leaders' with these yaw gains
+  # (final_tracking_error 2.0 rad; positions, roll and pitch settle; docs/auv.md).
   # not checked: contacts. The leaders' square is 1 m wide and the AUVs 1.33 m long: the
   # containment equilibrium puts five hulls on top of each other for the whole run (the seed's
   # vehicles are points); `contacts` reports it.

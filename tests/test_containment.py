@@ -48,6 +48,7 @@ def test_still_leaders_give_the_containment_equilibrium(tmp_path) -> None:
     qstar = equilibrium(loaded, res.q_leaders[-1])
     assert np.abs(res.q[0] - qstar).max() > 0.1  # it started away from it
     assert np.abs(res.q[-1] - qstar).max() < 1e-4
+    np.testing.assert_allclose(res.error[-1], qstar - res.q[-1], atol=1e-15)  # q* - q
     # and q* is inside the leaders' hull: a convex combination of them (Lemma 3.1)
     lo, hi = res.q_leaders[-1].min(axis=0), res.q_leaders[-1].max(axis=0)
     assert np.all(qstar >= lo - 1e-12) and np.all(qstar <= hi + 1e-12)
