@@ -185,6 +185,23 @@ def _rotation(phi, theta, psi):
     )  # fmt: skip
 
 
+@numba.njit(cache=True, inline="always")
+def _pose_and_nu(qpos, qvel, idata, qa, da):
+    """(R, sin phi, cos phi, sin theta, cos theta, nu) of the vehicle whose coordinates' qpos
+    and dof addresses start at idata[qa], idata[da]: nu = J q' (v = R^T p', omega =
+    T^-1 eta_2')."""
+    phi, theta, psi = qpos[idata[qa + 3]], qpos[idata[qa + 4]], qpos[idata[qa + 5]]
+    Rm = _rotation(phi, theta, psi)
+    sf, cf = math.sin(phi), math.cos(phi)
+    st, ct = math.sin(theta), math.cos(theta)
+    pd0, pd1, pd2 = qvel[idata[da]], qvel[idata[da + 1]], qvel[idata[da + 2]]
+    fd, td, sd = qvel[idata[da + 3]], qvel[idata[da + 4]], qvel[idata[da + 5]]
+    nu = (Rm[0] * pd0 + Rm[3] * pd1 + Rm[6] * pd2, Rm[1] * pd0 + Rm[4] * pd1 + Rm[7] * pd2,
+          Rm[2] * pd0 + Rm[5] * pd1 + Rm[8] * pd2, fd - sd * st,
+          td * cf + sd * ct * sf, -td * sf + sd * ct * cf)  # fmt: skip
+    return Rm, sf, cf, st, ct, nu
+
+
 @numba.njit(HOOK, cache=True)
 def _hydrodynamics_6dof(k, j, t, lane, qpos, qvel, qfrc, nbad, u, fdata, idata):
     """qfrc = J^T (M_RB nu' + C_RB nu) - u for every vehicle (module docstring); fdata: one row
@@ -193,16 +210,7 @@ def _hydrodynamics_6dof(k, j, t, lane, qpos, qvel, qfrc, nbad, u, fdata, idata):
     w = fdata.shape[0] - 1
     for i in range(n_ag):
         qa, da = 6 * i, 6 * n_ag + 6 * i
-        phi, theta, psi = qpos[idata[qa + 3]], qpos[idata[qa + 4]], qpos[idata[qa + 5]]
-        Rm = _rotation(phi, theta, psi)
-        sf, cf = math.sin(phi), math.cos(phi)
-        st, ct = math.sin(theta), math.cos(theta)
-        pd0, pd1, pd2 = qvel[idata[da]], qvel[idata[da + 1]], qvel[idata[da + 2]]
-        fd, td, sd = qvel[idata[da + 3]], qvel[idata[da + 4]], qvel[idata[da + 5]]
-        # nu = J q': v = R^T p', omega = T^-1 eta_2'
-        v = (Rm[0] * pd0 + Rm[3] * pd1 + Rm[6] * pd2, Rm[1] * pd0 + Rm[4] * pd1 + Rm[7] * pd2,
-             Rm[2] * pd0 + Rm[5] * pd1 + Rm[8] * pd2, fd - sd * st,
-             td * cf + sd * ct * sf, -td * sf + sd * ct * cf)  # fmt: skip
+        Rm, sf, cf, st, ct, v = _pose_and_nu(qpos, qvel, idata, qa, da)
         # body wrench of u + f: R^T Q_lin, T^T Q_ang; minus drag and restoring forces g(eta)
         Q0, Q1, Q2 = (
             u[i, 0] + qfrc[idata[da]],
@@ -281,15 +289,7 @@ def _body_disturbance_6dof(k, j, t, lane, qpos, qvel, qfrc, nbad, u, fdata, idat
     while term < n_terms:
         i = idata[base + 1 + 3 * term]
         qa, da = 6 * i, 6 * n_ag + 6 * i
-        phi, theta, psi = qpos[idata[qa + 3]], qpos[idata[qa + 4]], qpos[idata[qa + 5]]
-        Rm = _rotation(phi, theta, psi)
-        sf, cf = math.sin(phi), math.cos(phi)
-        st, ct = math.sin(theta), math.cos(theta)
-        pd0, pd1, pd2 = qvel[idata[da]], qvel[idata[da + 1]], qvel[idata[da + 2]]
-        fd, td, sd = qvel[idata[da + 3]], qvel[idata[da + 4]], qvel[idata[da + 5]]
-        nu = (Rm[0] * pd0 + Rm[3] * pd1 + Rm[6] * pd2, Rm[1] * pd0 + Rm[4] * pd1 + Rm[7] * pd2,
-              Rm[2] * pd0 + Rm[5] * pd1 + Rm[8] * pd2, fd - sd * st,
-              td * cf + sd * ct * sf, -td * sf + sd * ct * cf)  # fmt: skip
+        Rm, sf, cf, st, ct, nu = _pose_and_nu(qpos, qvel, idata, qa, da)
         d0 = d1 = d2 = d3 = d4 = d5 = 0.0
         while term < n_terms and idata[base + 1 + 3 * term] == i:
             e, var = idata[base + 2 + 3 * term], idata[base + 3 + 3 * term]
