@@ -83,7 +83,6 @@ def write_recording(path: Path, runner: Runner, result: Result) -> None:
     xpos, xquat = poses(world.model, fr.qpos)
     k = slice(None, None, runner.loaded.spec.record.every)
     vehicles: dict[str, Any] = {}
-    error = result.error
     if world.plant.shared_frame:
         vehicles = _vehicle_layers(runner, result, xpos)
         vehicles["extra_series"] = _effort_norms(
@@ -105,7 +104,7 @@ def write_recording(path: Path, runner: Runner, result: Result) -> None:
         pins=graph.pin_edges(),
         t=result.t[k],
         coord_names=result.coords,
-        error=error[k],
+        error=result.error[k],
         effort=result.u[k],
         **vehicles,
     )

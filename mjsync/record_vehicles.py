@@ -35,10 +35,6 @@ GAP_RGBA = (255, 255, 255, 120)
 PATH_RGBA = (255, 200, 0, 160)
 
 
-def _rgba(palette: tuple[tuple[int, int, int], ...], n: int, alpha: int) -> np.ndarray:
-    return np.array([(*palette[i % len(palette)], alpha) for i in range(n)], dtype=np.uint8)
-
-
 def _strips_per_frame(ends: np.ndarray) -> list[np.ndarray]:
     """(F, S, 2, 3) segment ends -> one (2, 3) strip per segment, frame-major."""
     return list(np.asarray(ends, dtype=np.float64).reshape(-1, 2, 3))

@@ -20,7 +20,7 @@ from mjsync.plants.cybership2 import (
     craft,
     damping_times,
 )
-from mjsync.plants.hydro import NU, NUDOT, SCRATCH, TAU, body_acceleration, planar_acceleration
+from mjsync.plants.hydro import planar_acceleration
 from mjsync.runner import Runner
 from mjsync.scenario import load
 from tests.conftest import deep_update
@@ -123,12 +123,6 @@ def test_body_frame_terms_are_the_seeds() -> None:
         np.testing.assert_allclose(c.damping_matrix(nu), D, rtol=1e-13, atol=1e-13)
         ref = np.linalg.solve(M, tau - C @ nu - D @ nu)
         np.testing.assert_allclose(c.acceleration(nu, tau), ref, rtol=1e-12)
-        row = c.row()  # the general kernel
-        f = np.zeros((2, max(len(row), SCRATCH)))
-        f[0, : len(row)] = row
-        f[1, NU : NU + 3], f[1, TAU : TAU + 3] = nu, tau
-        body_acceleration(f, 0, 0, 1)
-        np.testing.assert_allclose(f[1, NUDOT : NUDOT + 3], ref, rtol=1e-12)
         ship = Hydrodynamics([p], np.zeros((1, 3), int), np.zeros((1, 3), int)).fdata
         np.testing.assert_allclose(
             np.array(damping_times(ship, 0, nu[0], nu[1], nu[2])), D @ nu, rtol=1e-13

@@ -13,9 +13,10 @@ embedded in 6 dofs, a1 = M11 nu1 + M12 nu2, a2 = M21 nu1 + M22 nu2,
 (for the 3-dof (u, v, r) of a ship this is the seed's C(nu) entry for entry), and D(nu) a sum
 of damping terms D_ij += coef |nu_k|^p (p = 0, 1) or coef nu_k^2 (p = 2).
 
-`Craft.row()` packs one craft for the compiled hooks; `body_acceleration` evaluates nu' from
-such a row. The earth-fixed kinematics (and so how MuJoCo's joints carry the craft) belong to
-each plant.
+`Craft.inertia_row()` packs M^-1 and M for the compiled kernels: `planar_acceleration` (a
+ship's u, v, r) and `spatial_acceleration` (six dofs) evaluate nu' from it, the plant giving its
+damping in closed form. The earth-fixed kinematics (and so how MuJoCo's joints carry the craft)
+belong to each plant.
 """
 
 from __future__ import annotations
@@ -52,25 +53,6 @@ class Craft:
     def n(self) -> int:
         return len(self.dofs)
 
-    def damping_tensors(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """D0 (n, n), D1 (n, n, n), D2 (n, n, n): D(nu)_ij = D0_ij + sum_k D1_ijk |nu_k|
-        + sum_k D2_ijk nu_k^2."""
-        n = self.n
-        D = [np.zeros((n, n)), np.zeros((n, n, n)), np.zeros((n, n, n))]
-        for d in self.damping:
-            if d.power == 0:
-                D[0][d.i, d.j] += d.coef
-            else:
-                D[d.power][d.i, d.j, d.k] += d.coef
-        return D[0], D[1], D[2]
-
-    def row(self) -> np.ndarray:
-        """One craft packed for the compiled kernels: [n | dofs (n) | M^-1 (n*n) | M (n*n) |
-        D0 (n*n) | D1 (n**3) | D2 (n**3)], row-major."""
-        M = np.asarray(self.M, float)
-        parts = [np.linalg.inv(M), M, *self.damping_tensors()]
-        return np.concatenate([[float(self.n)], self.dofs, *[p.ravel() for p in parts]])
-
     def inertia_row(self) -> np.ndarray:
         """[M^-1 (n*n) | M (n*n)], row-major: what `planar_acceleration` reads."""
         M = np.asarray(self.M, float)
@@ -104,66 +86,9 @@ class Craft:
         return np.linalg.solve(self.M, rhs)
 
 
-# the scratch row of a hook's fdata for `body_acceleration`, 6 each: nu | tau | nu' | rhs |
-# a, nu embedded in 6 dofs | |nu| | nu^2
-NU, TAU, NUDOT, RHS, A6, V6, ABS, SQ = 0, 6, 12, 18, 24, 30, 36, 42
-SCRATCH = 48
-
-
-@numba.njit(cache=True, inline="always")
-def _layout(f, r, o):
-    """Offsets of a `Craft.row` at f[r, o:]: n, dofs, M^-1, M, D0, D1, D2."""
-    n = int(f[r, o])
-    dofs = o + 1
-    mi = dofs + n
-    mm = mi + n * n
-    d0 = mm + n * n
-    d1 = d0 + n * n
-    return n, dofs, mi, mm, d0, d1, d1 + n * n * n
-
-
-@numba.njit(cache=True, inline="always")
-def _damping(f, r, d0, d1, d2, n, i, j, x):
-    """D(nu)_ij for |nu_k| = x[0][k], nu_k^2 = x[1][k] (sequences of n)."""
-    d = f[r, d0 + i * n + j]
-    for k in range(n):
-        c = (i * n + j) * n + k
-        d += f[r, d1 + c] * x[0][k] + f[r, d2 + c] * x[1][k]
-    return d
-
-
-@numba.njit(cache=True)
-def body_acceleration(f, r, o, w):
-    """nu' of any craft (n <= 6) packed by `Craft.row` at f[r, o:]: nu, tau (n,) read from the
-    scratch row f[w] (at NU, TAU), nu' written at NUDOT. No allocation."""
-    n, dofs, mi, mm, d0, d1, d2 = _layout(f, r, o)
-    for d in range(6):
-        f[w, A6 + d] = 0.0
-        f[w, V6 + d] = 0.0
-    for i in range(n):  # a = M nu and nu, embedded into (u, v, w, p, q, r)
-        s = 0.0
-        for j in range(n):
-            s += f[r, mm + i * n + j] * f[w, NU + j]
-        d = int(f[r, dofs + i])
-        f[w, A6 + d] = s
-        f[w, V6 + d] = f[w, NU + i]
-    v = (f[w, V6], f[w, V6 + 1], f[w, V6 + 2], f[w, V6 + 3], f[w, V6 + 4], f[w, V6 + 5])
-    a = (f[w, A6], f[w, A6 + 1], f[w, A6 + 2], f[w, A6 + 3], f[w, A6 + 4], f[w, A6 + 5])
-    c6 = kirchhoff(v, a)
-    for j in range(n):
-        f[w, ABS + j] = abs(f[w, NU + j])
-        f[w, SQ + j] = f[w, NU + j] * f[w, NU + j]
-    absq = (f[w, ABS : ABS + n], f[w, SQ : SQ + n])
-    for i in range(n):
-        s = c6[int(f[r, dofs + i])]
-        for j in range(n):
-            s += _damping(f, r, d0, d1, d2, n, i, j, absq) * f[w, NU + j]
-        f[w, RHS + i] = f[w, TAU + i] - s
-    for i in range(n):
-        s = 0.0
-        for j in range(n):
-            s += f[r, mi + i * n + j] * f[w, RHS + j]
-        f[w, NUDOT + i] = s
+# the scratch row of a hook's fdata (the AUV's): rhs | a, 6 each
+RHS, A6 = 0, 6
+SCRATCH = 12
 
 
 @numba.njit(cache=True, inline="always")
