@@ -71,7 +71,7 @@ def cmd_check(args: argparse.Namespace) -> int:
         print_report(rep)
         if not loaded.spec.checks:
             print(f"  note: {loaded.file} has no checks")
-        if rep.result.divergence is not None:
+        if rep.result.divergence is not None and not rep.expects_divergence:
             failed.append(f"{loaded.file}: {rep.result.divergence}")
         failed += [
             f"{loaded.file}: check {c.name} = {_fmt(c.value)} violates {c.bound}"

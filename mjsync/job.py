@@ -26,8 +26,13 @@ class RunReport:
         return self.result.divergence is not None
 
     @property
+    def expects_divergence(self) -> bool:
+        """A check on `diverged_at`: the scenario shows an instability."""
+        return any(c.metric == "diverged_at" for c in self.loaded.spec.checks)
+
+    @property
     def passed(self) -> bool:
-        return not self.diverged and all(c.passed for c in self.checks)
+        return (not self.diverged or self.expects_divergence) and all(c.passed for c in self.checks)
 
     def metrics_json(self) -> dict[str, object]:
         r = self.result

@@ -4,6 +4,8 @@
     max_u_norm            max_{t in [t1,t2]} max_i ||u_i(t)||          Table 2-2, [0.2, 10] s
     max_abs_u             per coordinate: max_{t, i} |u_i,j(t)|        the effort bound of Sec. 2.4
     final_tracking_error  max_{t in [t1,t2]} max_i ||q_L - q_i||       the last second by default
+    diverged_at           the time the run diverged (null if it did not); a scenario with a
+                          check on it expects its run to diverge (e.g. max: 20)
 
 With formation offsets the error is q_L - q_i + q_diL (2-38) throughout; for a containment law
 it is q_i* - q_i, the distance to the containment equilibrium (Chapter 3). Vehicles (plants
@@ -79,11 +81,17 @@ def final_tracking_error(result: Result, window: tuple[float, float]) -> float:
     return float(np.linalg.norm(e, axis=2).max()) if len(e) else math.nan
 
 
+def diverged_at(result: Result, window: tuple[float, float]) -> float:
+    """The time the run diverged (NaN if it did not): a check on it expects a divergence."""
+    return math.nan if result.divergence is None else float(result.divergence.t)
+
+
 METRICS = {
     "J": J,
     "max_u_norm": max_u_norm,
     "max_abs_u": max_abs_u,
     "final_tracking_error": final_tracking_error,
+    "diverged_at": diverged_at,
 }
 
 

@@ -19,15 +19,16 @@ import sys
 import time
 import warnings
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 from numba import NumbaExperimentalFeatureWarning
 
 from mjsync.channels import CHANNELS, ChannelSpec
+from mjsync.channels.echo import Echo
 from mjsync.controllers import CONTROLLERS, Gains
-from mjsync.controllers.base import formation_bias
+from mjsync.controllers.base import formation_bias, receivers
 from mjsync.loop import kernel as K
 from mjsync.loop.arrays import LawArgs, Net, Rec, Sim, keep_lanes
 from mjsync.loop.ffi import LaneMemory, mj_step_address
@@ -81,6 +82,9 @@ class Result:
     steps: int  # physics steps taken
     reference: np.ndarray | None = None  # (T, n_agents, m) what each agent should track, when
     # not the first leader (a containment law: its equilibrium q*)
+    links: list[str] = field(default_factory=list)  # "j->i" of the columns of tau, tau_hat
+    tau: np.ndarray | None = None  # (T, n_links) each link's delay (None: every link ideal)
+    tau_hat: np.ndarray | None = None  # (T, n_links) its receiver's estimate
 
     @property
     def error(self) -> np.ndarray:
@@ -106,7 +110,11 @@ class Result:
             "agents": np.array(self.agents),
             "leaders": np.array(self.leaders),
             "coords": np.array(self.coords),
-        }
+        } | (
+            {"tau": self.tau[k], "tau_hat": self.tau_hat[k], "links": np.array(self.links)}
+            if self.tau is not None and self.tau_hat is not None
+            else {}
+        )
 
 
 def _i64(a: Any) -> np.ndarray:
@@ -177,52 +185,98 @@ class _compiled_calls:
 
 
 class _Channels:
-    """The channel groups of one edge set (follower edges or pins): edges grouped by model."""
+    """The channel groups of one edge set (follower edges and their echoes, or pins): edges
+    grouped by model, each group with its links' specs and seeded streams."""
 
-    def __init__(self, specs: Sequence[ChannelSpec], pairs: Sequence[tuple[str, str]], seed: int):
+    def __init__(self, dt_control: float, t: np.ndarray) -> None:
+        self.dt_control, self.t = dt_control, t  # t: every control step's time
         self.groups: list[tuple[Any, np.ndarray, list[ChannelSpec], list[np.random.Generator]]]
         self.groups = []
+        self.links: list[int] = []  # the groups that are links (not echoes)
+        self.unused: list[np.ndarray] = []
+        self.drawn: list[np.ndarray] = []
+        self.delays: list[list[np.ndarray]] = []  # per group, the delays of the steps run
+
+    def add_links(self, specs: Sequence[ChannelSpec], pairs: Sequence[tuple[str, str]],
+                  seed: int) -> None:  # fmt: skip
+        """Edges 0 .. len(specs)-1, one group per model."""
         by_model: dict[str, list[int]] = {}
         for e, s in enumerate(specs):
             by_model.setdefault(s.model, []).append(e)
         if not by_model:
             by_model["ideal"] = []
         for name, edges in by_model.items():
-            model = CHANNELS[name]
             rngs = [stream(seed, "channel", *pairs[e]) for e in edges]
-            self.groups.append((model, _i64(edges), [specs[e] for e in edges], rngs))
+            self.links.append(len(self.groups))
+            self._add(CHANNELS[name], edges, [specs[e] for e in edges], rngs)
+
+    def add_echo(self, specs: Sequence[ChannelSpec], first: int) -> None:
+        """Edges first .. first+len(specs)-1: the echoes of links with these specs."""
+        self._add(Echo, list(range(first, first + len(specs))), list(specs), [])
+
+    def _add(self, model: Any, edges: list[int], specs: list[ChannelSpec], rngs: list) -> None:
+        self.groups.append((model, _i64(edges), specs, rngs))
         # draws made for control steps a chunk did not reach (it returned early): the next
         # chunk uses them first, so that the streams do not depend on when lanes stop
-        self.unused = [model.draws(specs, rngs, 0) for model, _, specs, rngs in self.groups]
-        self.drawn: list[np.ndarray] = []
+        self.unused.append(model.draws(specs, rngs, np.zeros(0)))
+        self.delays.append([])
 
-    def history(self, dt_control: float) -> int:
-        return max(model.history_steps(specs, dt_control) for model, _, specs, _ in self.groups)
+    def history(self) -> int:
+        return max(
+            (model.history_steps(specs, self.dt_control, self.t) for model, _, specs, _ in
+             self.groups), default=1,
+        )  # fmt: skip
 
     def states(self, B: int) -> list[np.ndarray]:
         return [_f64((B, len(edges), model.n_state)) for model, edges, _, _ in self.groups]
 
-    def _draws(self, g: int, steps: int) -> np.ndarray:
-        """(steps, edges, n_draws): the unused rows first, then new ones from the streams
+    def _draws(self, g: int, t: np.ndarray) -> np.ndarray:
+        """(len(t), edges, n_draws): the unused rows first, then new ones from the streams
         (never more unused rows than steps: a chunk that follows an early return reaches at
         least as far as the one before)."""
         model, _, specs, rngs = self.groups[g]
         rows = self.unused[g]
-        if len(rows) < steps:
-            rows = np.concatenate([rows, model.draws(specs, rngs, steps - len(rows))])
-        return np.ascontiguousarray(rows[:steps])
+        if len(rows) < len(t):
+            rows = np.concatenate([rows, model.draws(specs, rngs, t[len(rows) :])])
+        return np.ascontiguousarray(rows[: len(t)])
 
-    def bundle(self, steps: int, states: list[np.ndarray]) -> tuple:
-        """The groups as the kernel takes them, with draws for the next `steps` steps."""
-        self.drawn = [self._draws(g, steps) for g in range(len(self.groups))]
+    def bundle(self, k0: int, k1: int, states: list[np.ndarray]) -> tuple:
+        """The groups as the kernel takes them, with draws for control steps k0 .. k1-1."""
+        t = np.arange(k0, k1) * self.dt_control
+        self.drawn = [self._draws(g, t) for g in range(len(self.groups))]
+        dt = self.dt_control
         return tuple(
-            (model.compiled(), edges, model.params(specs), d, st)
+            (model.compiled(), edges, model.params(specs, dt), d, st)
             for (model, edges, specs, _), d, st in zip(self.groups, self.drawn, states, strict=True)
         )
 
     def used(self, steps: int) -> None:
         """The kernel ran `steps` of the steps of the last bundle: keep the rest's draws."""
+        for g, d in enumerate(self.drawn):
+            self.delays[g].append(self.groups[g][0].delays(d[:steps]))
         self.unused = [d[steps:] for d in self.drawn]
+
+    def delayed(self) -> bool:
+        """Whether any link is not ideal."""
+        return any(self.groups[g][0].name != "ideal" for g in self.links)
+
+    def link_delays(self, n_edges: int) -> np.ndarray:
+        """(steps run, n_edges) every link's delay at the steps run."""
+        steps = sum(len(d) for d in self.delays[0]) if self.groups else 0
+        out = np.zeros((steps, n_edges))
+        for g in self.links:
+            if self.delays[g]:
+                out[:, self.groups[g][1]] = np.concatenate(self.delays[g])
+        return out
+
+    def link_estimates(self, n_edges: int, t: np.ndarray) -> np.ndarray:
+        """(len(t), n_edges) every link's delay estimate at times t."""
+        out = np.zeros((len(t), n_edges))
+        for g in self.links:
+            model, edges, specs, _ = self.groups[g]
+            for e, spec in zip(edges, specs, strict=True):
+                out[:, e] = model.estimate_at(spec, t)
+        return out
 
 
 class Runner:
@@ -262,13 +316,21 @@ class Runner:
         FL = 3 * m
         E, P, nL = len(g.senders), len(g.b), len(L.leaders)
         fol_pairs, pin_pairs = g.links(), g.pin_edges()
-        self.fol_channels = _Channels([L.links[p] for p in fol_pairs], fol_pairs, L.spec.seed)
-        self.pin_channels = _Channels([L.links[p] for p in pin_pairs], pin_pairs, L.spec.seed)
-        H = self.fol_channels.history(self.dt_control)
-        HL = self.pin_channels.history(self.dt_control)
+        fol_specs, pin_specs = [L.links[p] for p in fol_pairs], [L.links[p] for p in pin_pairs]
+        t_all = np.arange(self.n_ctrl) * self.dt_control
+        self.fol_channels = _Channels(self.dt_control, t_all)
+        self.fol_channels.add_links(fol_specs, fol_pairs, L.spec.seed)
+        self.pin_channels = _Channels(self.dt_control, t_all)
+        self.pin_channels.add_links(pin_specs, pin_pairs, L.spec.seed)
+        senders = g.senders
+        if self.law.self_delay:  # inbox rows E + e: edge e's echo, 2E + p: pin p's
+            self.fol_channels.add_echo(fol_specs + pin_specs, E)
+            senders = np.concatenate([g.senders, receivers(g.eoff), receivers(g.poff)])
+        H = self.fol_channels.history()
+        HL = self.pin_channels.history()
         self._net = Net(
-            _f64((B, N, F)), _f64((B, E, F)), _f64((B, E)),
-            np.tile(g.a, (B, 1)), _i64(g.eoff), _i64(g.senders),
+            _f64((B, N, F)), _f64((B, len(senders), F)), _f64((B, len(senders))),
+            np.tile(g.a, (B, 1)), _i64(g.eoff), _i64(senders),
             _f64((B, P, FL)), _f64((B, P)),
             np.tile(g.b, (B, 1)), _i64(g.poff), _i64(g.pin_leaders),
             _f64((B, N, H, F)), _f64(H), _f64((B, nL, HL, FL)), _f64(HL), _f64((B, nL, FL)),
@@ -306,10 +368,10 @@ class Runner:
         self._ran = self._stepped = False
 
     # -- the arrays as the kernel takes them ---------------------------------------------
-    def _chans(self, steps: int) -> tuple:
+    def _chans(self, k0: int, k1: int) -> tuple:
         return (
-            self.fol_channels.bundle(steps, self._chan_states[0]),
-            self.pin_channels.bundle(steps, self._chan_states[1]),
+            self.fol_channels.bundle(k0, k1, self._chan_states[0]),
+            self.pin_channels.bundle(k0, k1, self._chan_states[1]),
         )
 
     def _hooks(self, k0: int, k1: int) -> tuple:
@@ -355,10 +417,11 @@ class Runner:
         if row.shape != want:
             raise ValueError(f"leaders: shape {row.shape}, expected {want}")
         self._stepped = True
+        k = round(t / self.dt_control)
         with _compiled_calls():
             K.sense(self._sim, self._net.X, self.m)
             K.communicate_and_control(
-                t, 0, self.dt_control, self.m, self._net, self._law, self._chans(1),
+                t, 0, self.dt_control, self.m, self._net, self._law, self._chans(k, k + 1),
                 np.ascontiguousarray(row),
             )  # fmt: skip
         return self._law.U.copy()
@@ -397,7 +460,7 @@ class Runner:
             The first call types the arguments (numba's dispatcher: ~2 ms for these nested
             tuples); later calls go to the compiled function directly, their types being the
             same by construction (same tuples, arrays of the same kinds)."""
-            args = (k0, k1, timing, self._sim, self._net, self._law, self._chans(k1 - k0),
+            args = (k0, k1, timing, self._sim, self._net, self._law, self._chans(k0, k1),
                     self._hooks(k0, k1), rec, lead)  # fmt: skip
             if not compiled:
                 out = K.run_chunk(*args)
@@ -453,6 +516,7 @@ class Runner:
         if self.law.containment:
             reference = L.graph.containment_equilibrium(QL[: int(done.max())])
         D = self.disturbance.at_control_steps(int(done.max()))
+        links, tau, tau_hat = self._link_delays(T[: int(done.max())])
         fr = None
         if record_frames and len(frames):
             ks = np.flatnonzero((frame_idx >= 0) & (np.arange(n) < done[0]))
@@ -477,6 +541,27 @@ class Runner:
                 loop_time_s=loop_time,
                 steps=int(steps[b]),
                 reference=None if reference is None else reference[: done[b]],
+                links=links,
+                tau=None if tau is None else tau[: done[b]],
+                tau_hat=None if tau_hat is None else tau_hat[: done[b]],
             )
             for b in range(B)
         ]
+
+    def _link_delays(self, t: np.ndarray) -> tuple[list[str], Any, Any]:
+        """(names "j->i", delays (T, links), estimates (T, links)) of the follower links, then
+        the pins, at the control steps run; (names, None, None) when every link is ideal."""
+        g = self.loaded.graph
+        pairs = g.links() + g.pin_edges()
+        names = [f"{j}->{i}" for j, i in pairs]
+        chans = (self.fol_channels, self.pin_channels)
+        if not any(c.delayed() for c in chans):
+            return names, None, None
+        E, P = len(g.senders), len(g.b)
+        tau = np.concatenate(
+            [c.link_delays(n)[: len(t)] for c, n in zip(chans, (E, P), strict=True)], axis=1
+        )
+        tau_hat = np.concatenate(
+            [c.link_estimates(n, t) for c, n in zip(chans, (E, P), strict=True)], axis=1
+        )
+        return names, tau, tau_hat

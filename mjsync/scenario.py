@@ -20,7 +20,7 @@ import numpy as np
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
-from mjsync.channels import AnyChannelSpec, ChannelSpec
+from mjsync.channels import CHANNELS, AnyChannelSpec, ChannelSpec, IdealSpec
 from mjsync.controllers import CONTROLLERS, Gains
 from mjsync.expr import ExprError, VectorExpr
 from mjsync.expr import parse as parse_expr
@@ -34,7 +34,7 @@ from mjsync.rng import stream
 
 SCHEMA_VERSION = 1
 NAME_PATTERN = r"^[A-Za-z][A-Za-z0-9_]*$"
-METRIC_NAMES = ("J", "max_u_norm", "max_abs_u", "final_tracking_error")
+METRIC_NAMES = ("J", "max_u_norm", "max_abs_u", "final_tracking_error", "diverged_at")
 # metrics of plants with position and angle coordinates (`Plant.position_coords`, ...)
 FORMATION_METRICS = (
     "formation_error_pos", "formation_error_yaw", "min_separation", "contacts",
@@ -188,7 +188,7 @@ class LinkSpec(Strict):
 
 
 class CommsSpec(Strict):
-    default: AnyChannelSpec = Field(default_factory=AnyChannelSpec)
+    default: AnyChannelSpec = Field(default_factory=IdealSpec)
     links: list[LinkSpec] = Field(default_factory=list)
 
 
@@ -334,6 +334,19 @@ def _branch(part: object) -> bool:
     )
 
 
+# fields holding a union discriminated by `model` (the channel models): pydantic puts the
+# member's tag into the error's location after them
+_TAGGED_UNIONS = frozenset({"default", "channel"})
+
+
+def _untagged(loc: tuple[Any, ...]) -> tuple[Any, ...]:
+    """loc without the tags pydantic inserts after a discriminated union's field."""
+    return tuple(
+        p for k, p in enumerate(loc)
+        if not (k > 0 and loc[k - 1] in _TAGGED_UNIONS and p in CHANNELS)
+    )  # fmt: skip
+
+
 def _keys(loc: tuple[Any, ...]) -> tuple[Any, ...]:
     return tuple(p for p in loc if not _branch(p))
 
@@ -345,7 +358,9 @@ def first_error(file: Path, err: ValidationError, prefix: str = "") -> ScenarioE
     fitting = [e for e in errors if e["type"] not in _TYPE_MISMATCH]
     # no member fits: the deepest error is the one inside the member the input was meant for
     e = fitting[0] if fitting else max(errors, key=lambda x: len(_keys(x["loc"])))
-    loc = tuple(p for p in e["loc"] if not _branch(p))
+    loc = _untagged(tuple(p for p in e["loc"] if not _branch(p)))
+    if e["type"] == "union_tag_invalid":  # the discriminator's key is the one at fault
+        loc = (*loc, e["ctx"]["discriminator"].strip("'"))
     path = key_path(loc)
     if prefix:
         path = prefix + ("." + path if path and not path.startswith("[") else path)
@@ -388,6 +403,7 @@ def default_windows(duration: float) -> dict[str, tuple[float, float]]:
         "max_u_norm": effort,
         "max_abs_u": effort,
         "final_tracking_error": (max(0.0, duration - 1.0), duration),
+        "diverged_at": (0.0, duration),
         "formation_error_pos": last5,
         "formation_error_yaw": last5,
         "min_separation": (0.0, duration),
@@ -780,8 +796,11 @@ def _links(spec: Scenario, graph: Graph, file: Path) -> dict[tuple[str, str], Ch
     out: dict[tuple[str, str], ChannelSpec] = dict.fromkeys(
         graph.links() + graph.pin_edges(), spec.comms.default
     )
+    t = control_times(spec.time)
+    _check_channel(file, "comms.default", spec.comms.default, t)
     given: set[tuple[str, str]] = set()
     for k, link in enumerate(spec.comms.links):
+        _check_channel(file, f"comms.links[{k}].channel", link.channel, t)
         key = (link.sender, link.receiver)
         if key not in out:
             raise ScenarioError(
@@ -794,6 +813,19 @@ def _links(spec: Scenario, graph: Graph, file: Path) -> dict[tuple[str, str], Ch
         given.add(key)
         out[key] = link.channel
     return out
+
+
+def control_times(time: TimeSpec) -> np.ndarray:
+    """(n,) the times of a run's control steps."""
+    dt_c = time.dt * time.control_every
+    return np.arange(round(time.duration / dt_c)) * dt_c
+
+
+def _check_channel(file: Path, path: str, channel: ChannelSpec, t: np.ndarray) -> None:
+    try:
+        CHANNELS[channel.model].check(channel, t)
+    except ValueError as e:
+        raise ScenarioError(file, path, str(e)) from None
 
 
 # Top-level keys that a child replaces as a whole: gains belong to one controller type.

@@ -23,6 +23,7 @@ from mjsync.rng import stream
 
 STEPS = 6
 DT = 1e-3
+T0 = 0.1  # the time of the inputs
 B = 3
 FOLLOWERS = ["f0", "f1", "f2", "f3", "f4"]
 EDGES = [("f0", "f1", 1.0), ("f1", "f2", 0.5), ("f2", "f3", 2.0), ("f3", "f4", 1.0),
@@ -35,6 +36,9 @@ CASES = {
     "sliding_mode": {"alpha": 10.0, "beta": 12.0, "K": 100.0, "beta_s": 40.0},
     "nn_adaptive": {"lam": 15.0, "c": 50.0, "F": 50.0, "kappa": 0.01, "hidden": 8},
     "containment": {"k": 5.0, "chi": 2.0, "alpha1": 0.5, "alpha2": 0.3},
+    "delayed_pd": {"k": 10.0, "lam": 2.0, "kappa1": 0.7},
+    # kappa2 spread over the channels by their delay estimates (Sec. 4.6)
+    "delayed_pd/per_channel": {"k": 8.0, "lam": 3.0, "kappa1": 0.4, "kappa_rule": "per_channel"},
     # the NN law's options: sigmoid units, the robust term, fewer hidden units in one lane
     "nn_adaptive/sigmoid+robust": {"lam": 8.0, "c": 30.0, "F": 20.0, "kappa": 0.05,
                                    "hidden": 6, "activation": "sigmoid", "k_z": 0.5,
@@ -76,7 +80,15 @@ class Case:
         self.a = np.tile(GRAPH.a, (B, 1))
         self.b = np.tile(GRAPH.b, (B, 1))
         self.eoff, self.poff = GRAPH.eoff.copy(), GRAPH.poff.copy()
-        self.inbox_t, self.lead_t = np.zeros((B, E)), np.zeros((B, P))
+        # a self-delaying law's inbox: the messages, then each edge's and each pin's echo,
+        # stamped t - tau_hat (one estimate 0: a channel without delay)
+        self.rows = 2 * E + P if self.law.self_delay else E
+        self.inbox_t, self.lead_t = np.zeros((B, self.rows)), np.zeros((B, P))
+        if self.law.self_delay:
+            tau_hat = self.rng.uniform(0.005, 0.05, (1, E + P))
+            tau_hat[0, 1] = 0.0
+            self.inbox_t[:, :E] = T0 - 0.02
+            self.inbox_t[:, E:] = T0 - tau_hat
         self.E, self.P = E, P
 
     def step_inputs(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -84,14 +96,14 @@ class Case:
         m, r = self.m, self.rng
         X = np.zeros((B, len(FOLLOWERS), self.F))
         X[..., : 2 * m] = r.uniform(-1, 1, (B, len(FOLLOWERS), 2 * m))
-        inbox = np.zeros((B, self.E, self.F))
-        inbox[..., : 2 * m] = r.uniform(-1, 1, (B, self.E, 2 * m))
-        pub_in = r.uniform(-2, 2, (B, self.E, self.F - 2 * m))
+        inbox = np.zeros((B, self.rows, self.F))
+        inbox[..., : 2 * m] = r.uniform(-1, 1, (B, self.rows, 2 * m))
+        pub_in = r.uniform(-2, 2, (B, self.rows, self.F - 2 * m))
         lead = np.repeat(r.uniform(-1, 1, (1, self.P, 3 * m)), B, axis=0)
         return X, inbox, pub_in, lead
 
     def args(self, X, inbox, lead, S):  # the LAW arrays, env and out excluded
-        return (0.0, DT, X, inbox, self.inbox_t, self.a, self.eoff, lead, self.lead_t, self.b,
+        return (T0, DT, X, inbox, self.inbox_t, self.a, self.eoff, lead, self.lead_t, self.b,
                 self.poff, self.G, S)  # fmt: skip
 
 
@@ -142,15 +154,24 @@ def test_kernel_equals_numpy_reference(law: str, m: int) -> None:
 # ------------------------------------------------------------------ the equations per agent
 def agent_view(c: Case, X, inbox, lead, b: int, i: int) -> SimpleNamespace:
     """Follower i of lane b: own q, q', published-in fields, and {neighbour: fields}."""
-    m = c.m
+    m, E = c.m, c.E
     nb, a = {}, {}
+    echo = c.law.self_delay  # the own state at each channel's estimate, and the estimate
+
+    def own_at(row: int) -> dict:
+        if not echo:
+            return {}
+        return {"echo_q": inbox[b, row, :m], "echo_qd": inbox[b, row, m : 2 * m],
+                "tau_hat": T0 - c.inbox_t[b, row]}  # fmt: skip
+
     for e in range(c.eoff[i], c.eoff[i + 1]):
         j = FOLLOWERS[GRAPH.senders[e]]
-        nb[j] = {"q": inbox[b, e, :m], "qd": inbox[b, e, m : 2 * m], "pub": inbox[b, e, 2 * m :]}
+        nb[j] = {"q": inbox[b, e, :m], "qd": inbox[b, e, m : 2 * m], "pub": inbox[b, e, 2 * m :],
+                 **own_at(E + e)}  # fmt: skip
         a[j] = c.a[b, e]
     ld, bl = {}, {}
     for p in range(c.poff[i], c.poff[i + 1]):
-        ld["L"] = {"q": lead[b, p, :m], "qd": lead[b, p, m : 2 * m]}
+        ld["L"] = {"q": lead[b, p, :m], "qd": lead[b, p, m : 2 * m], **own_at(2 * E + p)}
         bl["L"] = c.b[b, p]
     return SimpleNamespace(q=X[b, i, :m], qd=X[b, i, m : 2 * m], neighbours=nb, a=a,
                            leaders=ld, b=bl, dt=DT)  # fmt: skip
@@ -248,6 +269,41 @@ def nn_equations(g, m: int, V: np.ndarray) -> Callable:
     return step
 
 
+def delayed_pd_equations(g, m: int) -> Callable:
+    """(4-2), (4-3), (4-4) as vectors; kappa per channel by the Sec. 4.6 rule when asked."""
+    k1, k2 = g.kappas()
+
+    def step(ib) -> tuple[None, np.ndarray]:
+        channels = [*ib.neighbours.values(), *ib.leaders.values()]
+        tau_min = min(ch["tau_hat"] for ch in channels)
+
+        def kappas(ch: dict) -> tuple[float, float]:
+            if g.kappa_rule == "uniform" or ch["tau_hat"] <= 0:
+                return k1, k2
+            return 1.0 - k2 * (tau_min / ch["tau_hat"]), k2 * (tau_min / ch["tau_hat"])
+
+        def feedback(f: str) -> np.ndarray:
+            own = ib.q if f == "q" else ib.qd
+            s1, s2, p1, p2 = (np.zeros(m) for _ in range(4))
+            for j, a in ib.a.items():
+                ch = ib.neighbours[j]
+                c1, c2 = kappas(ch)
+                s1 += a * c1 * (ch[f] - own)
+                s2 += a * c2 * (ch[f] - ch["echo_" + f])
+            for leader, b in ib.b.items():
+                ch = ib.leaders[leader]
+                c1, c2 = kappas(ch)
+                p1 += b * c1 * (ch[f] - own)
+                p2 += b * c2 * (ch[f] - ch["echo_" + f])
+            w = 1.0 / len(ib.a) if ib.a else 0.0
+            return w * s1 + p1 + w * s2 + p2
+
+        e_tau = feedback("q")
+        return None, g.k * (feedback("qd") + g.lam * e_tau)
+
+    return step
+
+
 @pytest.mark.parametrize("m", [2, 3])
 @pytest.mark.parametrize("law", sorted(CASES))
 def test_law_matches_its_equations_per_agent(law: str, m: int) -> None:
@@ -264,6 +320,8 @@ def test_law_matches_its_equations_per_agent(law: str, m: int) -> None:
                         refs[b, i] = containment_equations(g, m)
                     elif name == "sliding_mode":
                         refs[b, i] = smc_equations(g, m)
+                    elif name == "delayed_pd":
+                        refs[b, i] = delayed_pd_equations(g, m)
                     else:
                         hmax = c.S0.shape[2] // (m + 1 + 4 * m)
                         V = c.S0[b, i, hmax * m :].reshape(1 + 4 * m, hmax)[:, : g.hidden]

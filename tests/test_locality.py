@@ -4,9 +4,10 @@ Three levels, over every law and every channel model:
 - law: u_i and i's published fields are a function of i's own row, gains and state and of the
   messages on i's incoming edges only (everything else perturbed: bit for bit unchanged);
 - channel: the message on edge e depends only on the history of e's sender;
-- loop: on a ring of 8 arms, perturbing an agent's state changes u_i only if it is i itself or
-  within reach of i's messages in one control step (a neighbour; for a law that publishes, also a
-  neighbour's neighbour, whose state the neighbour's round-1 fields carry).
+- loop: on a ring of 8 arms with frozen physics, perturbing an agent's state (held for longer
+  than any link's delay) changes u_i if and only if it is i itself or within reach of i's
+  messages (a neighbour; for a law that publishes, also a neighbour's neighbour, whose state the
+  neighbour's round-1 fields carry).
 """
 
 from __future__ import annotations
@@ -31,6 +32,7 @@ LAWS = {
     "nn_adaptive": scenarios_dir() / "ch2_sync_nn.yaml",
     "sliding_mode": scenarios_dir() / "ch2_sync_smc.yaml",
     "containment": Path(__file__).parent / "data" / "containment_arms.yaml",  # until Ch. 3's
+    "delayed_pd": scenarios_dir() / "ch4_delay_arms_a.yaml",
 }
 
 
@@ -65,6 +67,9 @@ def test_law_reads_only_own_row_and_incoming_edges(law: str, i: int) -> None:
     mine[i] = True
     in_edges = np.zeros(inbox.shape[1], bool)
     in_edges[c.eoff[i] : c.eoff[i + 1]] = True
+    if k.self_delay:  # i's own history at its estimates: the echoes of its edges and pins
+        in_edges[c.E + c.eoff[i] : c.E + c.eoff[i + 1]] = True
+        in_edges[2 * c.E + c.poff[i] : 2 * c.E + c.poff[i + 1]] = True
     in_pins = np.zeros(lead.shape[1], bool)
     in_pins[c.poff[i] : c.poff[i + 1]] = True
     rng = np.random.default_rng(i)
@@ -90,31 +95,41 @@ def test_channel_message_depends_only_on_its_sender(name: str) -> None:
     spec = model.example()
     g = Graph.build(["a", "b", "c", "d"], [], [("a", "b", 1.0), ("b", "c", 1.0),
                     ("c", "d", 1.0), ("a", "d", 1.0)], {})  # fmt: skip
-    E, S, H, F, B = len(g.senders), 4, max(model.history_steps([spec] * 8, 0.001), 4), 4, 2
+    t_run = np.arange(100) * 0.001
+    H = max(model.history_steps([spec] * 8, 0.001, t_run), 4)
+    E, S, F, B, K = len(g.senders), 4, 4, 2, 20
     edges = np.arange(E, dtype=np.int64)
     senders = g.senders.astype(np.int64).copy()
     rng = np.random.default_rng(0)
     hist = rng.uniform(-1, 1, (B, S, H, F))
+    t = (H - 1) * 0.001
     hist_t = np.arange(H) * 0.001
-    params = model.params([spec] * E)
-    draws = model.draws([spec] * E, [np.random.default_rng(e) for e in range(E)], 1)
+    params = model.params([spec] * E, 0.001)
+    steps = t + np.arange(K) * 0.001
+    draws = model.draws([spec] * E, [np.random.default_rng(e) for e in range(E)], steps)
 
-    def read(hist: np.ndarray) -> np.ndarray:
+    def read(hist: np.ndarray) -> list[np.ndarray]:
+        """The messages of K steps from the same history (a lossy link may drop some)."""
         out, out_t = np.zeros((B, E, F)), np.zeros((B, E))
         state = np.zeros((B, E, model.n_state))
-        model.kernel(0.003, 0, 0, F, hist, hist_t, H - 1, H, edges, senders, params, draws,
-                     state, out, out_t)  # fmt: skip
-        return out
+        msgs = []
+        for k in range(K):
+            model.kernel(steps[k], k, 0, F, hist, hist_t, H - 1, H, edges, senders, params,
+                         draws, state, out, out_t)  # fmt: skip
+            msgs.append(out.copy())
+        return msgs
 
     base = read(hist)
     for e in range(E):
         others = hist.copy()
         mask = np.arange(S) != senders[e]
         others[:, mask] += 1.0
-        assert np.array_equal(read(others)[:, e], base[:, e])
+        assert all(np.array_equal(a[:, e], b[:, e]) for a, b in zip(read(others), base,
+                                                                      strict=True))  # fmt: skip
         own = hist.copy()
         own[:, senders[e]] += 1.0
-        assert not np.array_equal(read(own)[:, e], base[:, e])
+        assert any(not np.array_equal(a[:, e], b[:, e]) for a, b in zip(read(own), base,
+                                                                          strict=True))  # fmt: skip
 
 
 # ---------------------------------------------------------------------------- loop level
@@ -137,20 +152,22 @@ def ring_scenario(tmp_path, law: str, channel: str):
     return load(p)
 
 
-def controls(loaded, perturb: int | None, steps: int, leader_shift: float = 0.0) -> np.ndarray:
-    """u (N, m) at the last of `steps` control steps from a random state (fixed: no physics);
-    agent `perturb`'s state and the leader shifted before the last step."""
+def controls(loaded, perturb: int | None, leader_shift: float = 0.0) -> np.ndarray:
+    """u (N, m) after a perturbation held long enough to cross any link's delay, from a random
+    state (fixed: no physics): agent `perturb`'s state and the leader shifted from step 2 on,
+    then as many steps as the longest history holds."""
     runner = Runner(loaded)
     d = runner.datas[0]
     rng = np.random.default_rng(11)
     d.qpos[:] = rng.uniform(-1, 1, d.qpos.shape)
     d.qvel[:] = rng.uniform(-1, 1, d.qvel.shape)
+    steps = 3 + max(runner._net.hist.shape[2], runner._net.lhist.shape[2])
     U = np.zeros(0)
     for k in range(steps):
         t = k * runner.dt_control
         row = runner.leader_rows(np.array([t]))[0]
-        if k == steps - 1:
-            if perturb is not None:
+        if k >= 2:
+            if perturb is not None and k == 2:
                 d.qpos[runner.qadr[perturb]] += 0.3
                 d.qvel[runner.dadr[perturb]] -= 0.2
             row[:, : runner.m] += leader_shift
@@ -166,18 +183,17 @@ def ring_distance(i: int, j: int) -> int:
 @pytest.mark.parametrize("law", sorted(LAWS))
 def test_only_agents_within_reach_affect_u(tmp_path, law: str, channel: str) -> None:
     loaded = ring_scenario(tmp_path, law, channel)
-    steps = 3
-    base = controls(loaded, None, steps)
+    base = controls(loaded, None)
     reach = 2 if CONTROLLERS[law].publishes else 1
     for k in (0, 3, 5):
-        pert = controls(loaded, k, steps)
+        pert = controls(loaded, k)
         for i in range(RING):
             changed = not np.array_equal(base[i], pert[i])
             if ring_distance(i, k) > reach:
                 assert not changed, f"u_f{i + 1} changed by f{k + 1} ({law}, {channel})"
-            if ring_distance(i, k) <= 1 and channel == "ideal":
-                assert changed, f"u_f{i + 1} not changed by f{k + 1}"
-    shifted = controls(loaded, None, steps, leader_shift=0.1)
+            if ring_distance(i, k) <= 1:
+                assert changed, f"u_f{i + 1} not changed by f{k + 1} ({law}, {channel})"
+    shifted = controls(loaded, None, leader_shift=0.1)
     changed = [not np.array_equal(base[i], shifted[i]) for i in range(RING)]
     assert changed[0] and not any(changed[i] for i in range(RING) if ring_distance(i, 0) > reach)
 

@@ -67,10 +67,10 @@ class Noisy(ChannelModel):
     n_draws: ClassVar[int] = 1
 
     @classmethod
-    def draws(cls, specs, rngs, steps):  # type: ignore[no-untyped-def]
-        out = np.zeros((steps, len(specs), 1))
+    def draws(cls, specs, rngs, t):  # type: ignore[no-untyped-def]
+        out = np.zeros((len(t), len(specs), 1))
         for g, rng in enumerate(rngs):
-            out[:, g, 0] = 1e-3 * rng.standard_normal(steps)
+            out[:, g, 0] = 1e-3 * rng.standard_normal(len(t))
         return out
 
 

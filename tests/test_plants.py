@@ -20,6 +20,7 @@ SCENARIOS = {
     "two_link_arm": DEFAULT,
     "cybership2": scenarios_dir() / "ch2_formation_ships.yaml",
     "remus100": Path(__file__).parent / "data" / "auv_rise.yaml",  # until Chapter 3's scenario
+    "point_mass": scenarios_dir() / "ch4_example_a.yaml",
 }
 
 

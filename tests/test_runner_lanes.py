@@ -32,7 +32,12 @@ LANE_GAINS = {  # three lanes per law: the swept floats differ (the NN's hidden 
     "containment": [{"k": [30.0, 10.0], "chi": [2.0, 1.0], "alpha1": 2.0, "alpha2": 2.0},
                     {"k": 50.0, "chi": 0.0, "alpha1": 4.0, "alpha2": 1.0},
                     {"k": [5.0, 20.0], "chi": 5.0, "alpha1": 0.5, "alpha2": 8.0}],
+    # on jittered channels; the third lane diverges (only self-delayed feedback, k too high)
+    "delayed_pd": [{"k": 30.0, "lam": 15.0, "kappa1": 0.71},
+                   {"k": 12.0, "lam": 4.0, "kappa1": 0.3, "kappa_rule": "per_channel"},
+                   {"k": 900.0, "lam": 15.0, "kappa1": 0.0}],
 }  # fmt: skip
+JITTER = {"model": "jitter", "alpha": 0.03, "beta": 0.01, "estimate": 0.028}
 
 
 def test_every_law_has_lanes() -> None:
@@ -43,10 +48,12 @@ def _short(law: str, variant) -> object:
     """The law's Chapter 2 scenario (its hand-tuned gains) cut to 1 s."""
     import yaml
 
-    gains = load(LAWS[law]).gains["f1"].model_dump()
+    gains = load(LAWS[law]).gains["f1"].model_dump(exclude_none=True)
     p = variant(SHORT, name=f"{law}.yaml")
     raw = yaml.safe_load(p.read_text())
     raw["controller"] = {"type": law, "gains": gains}  # replaced whole
+    if CONTROLLERS[law].self_delay:
+        raw["comms"] = {"default": JITTER}
     p.write_text(yaml.safe_dump(raw, sort_keys=False))
     return load(p)
 
@@ -72,6 +79,8 @@ def test_each_lane_is_its_single_run(law: str, variant) -> None:
             assert np.array_equal(getattr(res, f), getattr(alone, f)), (law, f)
         assert res.steps == alone.steps and res.divergence == alone.divergence
     assert not np.array_equal(results[0].u, results[1].u)  # the lanes did differ
+    if law == "delayed_pd":
+        assert results[2].divergence is not None and results[0].divergence is None
 
 
 def test_a_diverging_or_stopped_lane_leaves_the_others_alone(variant) -> None:

@@ -34,7 +34,8 @@ def test_scenario_runs_and_checks_pass(path: Path) -> None:
     loaded = load(path)
     assert loaded.spec.checks, f"{path.name} has no checks"
     rep = run(loaded, out=None, record=False)
-    assert rep.result.divergence is None, str(rep.result.divergence)
+    if not rep.expects_divergence:  # a check on diverged_at: the run shows an instability
+        assert rep.result.divergence is None, str(rep.result.divergence)
     failed = [f"{c.name}={c.value} ({c.bound})" for c in rep.checks if not c.passed]
     assert not failed, failed
 

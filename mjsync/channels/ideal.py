@@ -1,5 +1,5 @@
 """The ideal channel: instant, lossless, exact. The receiver gets the sender's newest broadcast,
-stamped with its send time."""
+stamped with its send time; its delay estimate is 0."""
 
 from __future__ import annotations
 

@@ -47,6 +47,9 @@ class Law:
     sync_to_one_leader: ClassVar[bool] = False  # needs one leader and Assumption 2.5
     formation: ClassVar[bool] = False  # takes formation offsets q_diL: G rows end with c_i (m)
     containment: ClassVar[bool] = False  # needs Assumption 3.5 (a leader reaches every follower)
+    # reads its own history at its delay estimates: the inbox has 2E + P rows, the follower
+    # edges' messages, then each follower edge's echo, then each pin's (mjsync.channels.echo)
+    self_delay: ClassVar[bool] = False
     description: ClassVar[str] = ""
     publish_kernel: ClassVar[object | None] = None  # numba dispatchers with the LAW signature
     control_kernel: ClassVar[object]

@@ -10,10 +10,13 @@ from __future__ import annotations
 
 from mjsync.plants.base import Plant
 from mjsync.plants.cybership2 import CyberShip2
+from mjsync.plants.point_mass import PointMass
 from mjsync.plants.remus100 import Remus100
 from mjsync.plants.two_link_arm import TwoLinkArm
 
-PLANTS: dict[str, Plant] = {p.kind: p for p in (TwoLinkArm(), CyberShip2(), Remus100())}
+PLANTS: dict[str, Plant] = {
+    p.kind: p for p in (TwoLinkArm(), CyberShip2(), Remus100(), PointMass())
+}
 
 
 def get_plant(kind: str) -> Plant:

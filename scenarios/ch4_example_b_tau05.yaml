@@ -1,0 +1,14 @@
+# Chapter 4, Sec. 4.2.2: ch4_example_b.yaml with every delay and estimate at 0.5 s. The seed:
+# (a) stays stable, (b) and (c) are unstable.
+# Run:  mjsync run ch4_example_b_tau05
+schema_version: 1
+extends: ch4_example_b.yaml
+name: ch4_example_b_tau05
+description: >
+  Seed Sec. 4.2.2 at tau_12 = tau_21 = tau_hat = 0.5 s.
+comms:
+  default: {model: constant, tau: 0.5, estimate: 0.5}
+  links:
+    - {from: L, to: f1, channel: {model: ideal}}
+checks:
+  - {metric: diverged_at, max: 20}                # unstable: must diverge within the run
