@@ -306,7 +306,7 @@ def load_sweep(path: str | Path, budget: int | None = None) -> Sweep:
     base = load(base_file)
     # The workers get the base as data (a Ray node elsewhere need not see the file): the
     # validated spec as the user set it, which parses back to the same spec.
-    base_raw = base.spec.model_dump(mode="json", exclude_unset=True)
+    base_raw = base.spec.model_dump(mode="json", exclude_unset=True, by_alias=True)
     _check_gains(file, spec, base)
     _check_metrics(file, spec, base.plant, base.spec.controller.type)
     size = None
