@@ -14,6 +14,9 @@ Cases (us per control step; for lanes, per lane):
     ch2_formation_ships     4 CyberShip II (hydrodynamics hook at every physics step), the 30 s
     scale_formation_ships_32  32 ships on a ring, B = 1, the scenario's 30 s
     ch3_containment_auvs    5 REMUS 100 AUVs, 4 leaders, body-frame disturbances, 20 s of the 100
+    ch4_delay_arms_c        4 arms, jittered delays on 9 links (Table 4-2), the delayed PD law
+                            with its echo rows, B = 1, the scenario's 20 s
+    ch4_delay_arms_c@32     the same, B = 32 lanes (a Table 4-3 grid sweep's batch)
 
 `bare_us` is a Python loop of `mujoco.mj_step` on the same compiled model (same integrator and
 time step) from the scenario's initial state, `loop_us` mjsync's whole loop (chunks, tables of
@@ -119,7 +122,8 @@ def build_times(make, repeats: int) -> dict:
 
 CASES = ("ch2_sync_rise", "ch2_sync_rise+record", "ch2_sync_rise@32",
          "scale_ring_arms_256", "scale_ring_arms_1024", "ch2_formation_ships",
-         "scale_formation_ships_32", "ch3_containment_auvs")  # fmt: skip
+         "scale_formation_ships_32", "ch3_containment_auvs", "ch4_delay_arms_c",
+         "ch4_delay_arms_c@32")  # fmt: skip
 
 
 def main() -> None:
@@ -147,6 +151,10 @@ def main() -> None:
         elif name == "ch3_containment_auvs":
             rec = case(name, with_duration(load(resolve_scenario(name)), 20.0), 1, False,
                        args.repeats)  # fmt: skip
+        elif name in ("ch4_delay_arms_c", "ch4_delay_arms_c@32"):
+            lanes = 32 if name.endswith("@32") else 1
+            rec = case("ch4_delay_arms_c", load(resolve_scenario("ch4_delay_arms_c")), lanes,
+                       False, args.repeats)  # fmt: skip
         else:
             sys.exit(f"unknown case {name!r} (cases: {', '.join(CASES)})")
         out.append(rec)

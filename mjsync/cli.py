@@ -11,6 +11,7 @@ import math
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 from mjsync import __version__
 from mjsync.job import RunReport, run
@@ -113,6 +114,32 @@ def _positive(text: str) -> int:
     return n
 
 
+def _best_text(cost: str, best: dict | None) -> str:
+    if best is None:
+        return "no feasible sample"
+    gains = ", ".join(f"{k} = {v:.6g}" for k, v in best["gains"].items())
+    return f"best {cost} {best['cost']:.6g} at {gains}"
+
+
+def _refine(sweep: Any, out: Path, run_one: Any, points: int, shrink: float) -> int:
+    """`mjsync sweep --refine`: the levels of mjsync.sweep.refine, a line per level."""
+    from mjsync.sweep.refine import REFINE_FILE, refine
+    from mjsync.sweep.report import best_of
+
+    def level(s: Any, folder: Path) -> Any:
+        o = run_one(s, folder)
+        print(f"  {s.spec.name}: {s.budget} samples, {_best_text(s.spec.cost, best_of(o.records))}")
+        return o
+
+    summary = refine(sweep, out, level, points=points, shrink=shrink)
+    print(
+        f"refined {sweep.spec.name}: {summary['samples']} of {summary['full_grid']} grid points "
+        f"in {len(summary['levels'])} levels, {_best_text(sweep.spec.cost, summary['best'])}"
+    )
+    print(f"  wrote {out / REFINE_FILE}")
+    return EXIT_OK
+
+
 def cmd_sweep(args: argparse.Namespace) -> int:
     """Gain-tuning sweep (the seed's Sec. 2.4 protocol); exit 0 when it finishes, even with no
     feasible sample, 2 for bad input, 130 on Ctrl-C (143 on SIGTERM) after flushing results."""
@@ -136,16 +163,15 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         raise KeyboardInterrupt
 
     prev = signal.signal(signal.SIGTERM, on_term)
+
+    def run_one(s: sw.Sweep, folder: Path) -> sw.Outcome:
+        return sw.run_sweep(s, folder, backend=args.backend, workers=workers,
+                            address=args.address, resume=args.resume, batch=args.batch)  # fmt: skip
+
     try:
-        outcome = sw.run_sweep(
-            sweep,
-            out,
-            backend=args.backend,
-            workers=workers,
-            address=args.address,
-            resume=args.resume,
-            batch=args.batch,
-        )
+        if args.refine:
+            return _refine(sweep, out, run_one, args.refine_points, args.refine_shrink)
+        outcome = run_one(sweep, out)
     except sw.SweepUsageError as e:
         print(f"error: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
@@ -228,12 +254,18 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--address", help="Ray cluster to join (--backend ray; default: start one)")
     s.add_argument("--out", help="output folder (default runs/sweeps/<name>)")
     s.add_argument("--resume", action="store_true", help="continue the sweep in --out")
+    s.add_argument(
+        "--refine", action="store_true",
+        help="a grid sweep by successive refinement around the best point (levels in --out)",
+    )  # fmt: skip
+    s.add_argument("--refine-points", type=int, default=7, help="grid points per axis a level")
+    s.add_argument("--refine-shrink", type=float, default=3.0, help="box shrink per level")
     s.set_defaults(fn=cmd_sweep)
     rp = sub.add_parser(
         "report",
         help="rerun a chapter of the seed, write OUT/<chapter>.md with figures (e.g. ch2)",
     )
-    rp.add_argument("chapter", help="chapter to report (known: ch2, ships, auvs)")
+    rp.add_argument("chapter", help="chapter to report (known: ch2, ships, auvs, ch4)")
     rp.add_argument("--out", default="reports", help="output folder (default reports/)")
     rp.add_argument(
         "--sweeps",

@@ -90,6 +90,13 @@ def write_recording(path: Path, runner: Runner, result: Result) -> None:
         )
     if result.reference is not None:  # a containment law: Result.error is q* - q
         vehicles["error_label"] = "containment error (q* - q)"
+    if result.tau is not None:
+        vehicles["extra_series"] = {
+            **vehicles.get("extra_series", {}),
+            **_delay_series(result, runner.loaded.spec.record.every),
+        }
+        if not world.plant.shared_frame:
+            vehicles["extra_label"] = "channel delays tau and estimates tau_hat (s)"
     rec_in = record.RecordingInput(
         name=result.name,
         model=world.model,
@@ -109,6 +116,19 @@ def write_recording(path: Path, runner: Runner, result: Result) -> None:
         **vehicles,
     )
     record.write_recording(path, rec_in)
+
+
+def _delay_series(result: Result, every: int) -> dict[str, np.ndarray]:
+    """Each link's delay tau_ji(t) and its receiver's estimate tau_hat_ji(t) (s), as series
+    plots/delay/<j>_to_<i>/{tau, tau_hat}."""
+    assert result.tau is not None and result.tau_hat is not None
+    k = slice(None, None, every)
+    out = {}
+    for c, link in enumerate(result.links):
+        name = link.replace("->", "_to_")
+        out[f"delay/{name}/tau"] = result.tau[k, c]
+        out[f"delay/{name}/tau_hat"] = result.tau_hat[k, c]
+    return out
 
 
 def _effort_norms(plant: Any, result: Result, every: int) -> dict[str, np.ndarray]:

@@ -145,6 +145,7 @@ class RecordingInput:
     slots: np.ndarray | None = None
     leader_paths: dict[str, np.ndarray] = field(default_factory=dict)
     error_label: str = "tracking error"  # the error view's title ("formation error")
+    extra_label: str = "other series"  # the extra series' view title
 
 
 # --------------------------------------------------------------------------------------------
@@ -536,7 +537,7 @@ def blueprint(rec_in: RecordingInput) -> rrb.Blueprint:
             rrb.TimeSeriesView(
                 origin="plots",
                 contents=["+ plots/**", "- plots/error/**", "- plots/effort/**"],
-                name="other series",
+                name=rec_in.extra_label,
             )
         )
     return rrb.Blueprint(

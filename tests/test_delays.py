@@ -242,3 +242,27 @@ def test_bad_delayed_pd_gains_are_named(tmp_path, gains, reason) -> None:
         load(p)
     assert err.value.path.startswith("controller.gains"), str(err.value)
     assert reason in str(err.value)
+
+
+def test_recording_and_trajectory_carry_each_links_delay(tmp_path) -> None:
+    """Each link's delay and estimate as time series in the recording, and in trajectory.npz."""
+    from rerun.chunk import RrdReader
+
+    from mjsync.cli import main
+
+    raw = yaml.safe_load(ARMS.read_text())
+    raw["time"]["duration"] = 0.5
+    raw["metrics"] = {"J": {"window": [0, 0.5]}, "final_tracking_error": {"window": [0.4, 0.5]}}
+    raw["checks"] = []
+    p = tmp_path / "arms.yaml"
+    p.write_text(yaml.safe_dump(raw))
+    out = tmp_path / "run"
+    assert main(["run", str(p), "--out", str(out)]) == 0
+    paths = {str(c.entity_path) for c in RrdReader(out / "recording.rrd").stream().to_chunks()}
+    for link in ("L_to_f1", "f1_to_f2", "f4_to_f3"):
+        assert f"/plots/delay/{link}/tau" in paths and f"/plots/delay/{link}/tau_hat" in paths
+    z = np.load(out / "trajectory.npz")
+    col = list(z["links"]).index("f1->f2")
+    assert z["tau"].shape == (500, 9) and z["tau_hat"].shape == (500, 9)
+    assert ((z["tau"][:, col] >= 0.03) & (z["tau"][:, col] <= 0.05)).all()
+    assert (z["tau_hat"][:, col] == 0.041).all()

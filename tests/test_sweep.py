@@ -12,6 +12,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
 import yaml
 
@@ -19,7 +20,7 @@ from mjsync.cli import main
 from mjsync.paths import scenarios_dir
 from mjsync.scenario import ScenarioError
 from mjsync.sweep import Sweep, load_sweep, run_sweep, sample_gains
-from mjsync.sweep.spec import grid_points
+from mjsync.sweep.spec import grid_axis, grid_points
 from tests.conftest import SHORT
 
 GAINS = {
@@ -444,11 +445,21 @@ def test_packaged_sweeps_by_name(tmp_path: Path, monkeypatch, capsys) -> None:
 
 @pytest.mark.parametrize("path", SWEEP_FILES, ids=lambda p: p.stem)
 def test_packaged_sweep_files_load(path: Path) -> None:
-    """Every shipped sweep file is valid against its base scenario's controller; the protocol
-    sweeps follow the seed's (10,000 random samples, cost J, the [500, 150] N m effort bound),
-    the others (probes) at least its cost and bound."""
+    """Every shipped sweep file is valid against its base scenario's controller; the Chapter 2
+    protocol sweeps follow the seed's Sec. 2.4 (10,000 random samples, cost J, the [500, 150]
+    N m effort bound), the others there (probes) at least its cost and bound; Chapter 4's are
+    Table 4-3's grids (k in 0.1 .. 30 and lambda in 0.1 .. 15 in steps of 0.1, kappa1 in
+    0.01 .. 0.99 for (c), cost J, no constraint)."""
     sweep = load_sweep(path)
     assert sweep.spec.cost == "J"
+    if path.stem.startswith("ch4_"):
+        axes = {n: grid_axis(g) for n, g in sweep.spec.gains.items()}
+        assert sweep.spec.sampler == "grid" and not sweep.spec.constraints
+        assert np.allclose(axes["k"], np.arange(1, 301) / 10, rtol=0, atol=1e-12)
+        assert np.allclose(axes["lam"], np.arange(1, 151) / 10, rtol=0, atol=1e-12)
+        if "kappa1" in axes:
+            assert np.allclose(axes["kappa1"], np.arange(1, 100) / 100, rtol=0, atol=1e-12)
+        return
     assert [(c.metric, c.max) for c in sweep.spec.constraints] == [("max_abs_u", [500.0, 150.0])]
     if path.stem in PROTOCOL:
         assert sweep.spec.budget == 10000 and sweep.spec.sampler == "random"

@@ -8,6 +8,7 @@ write its comparison with the seed: `OUT/<chapter>.md` and the figures under `OU
     ch2.py       Chapter 2, Sec. 2.4: Table 2-2 and Figs. 2-2 .. 2-5
     ships.py     Chapter 2, Sec. 2.5.2: Figs. 2-7, 2-8 and the ships' metrics
     auvs.py      Chapter 3, Sec. 3.4: Figs. 3-2 to 3-4 and the containment metrics
+    ch4.py       Chapter 4, Sec. 4.2.2 and 4.5: the example, Table 4-3, Figs. 4-2, 4-4 to 4-6
 
 A chapter is an entry of `CHAPTERS`: its name, a title and the module whose
 `build(out, sweeps) -> Built` writes it. A later chapter adds a module and one entry; the
@@ -59,6 +60,12 @@ CHAPTERS: dict[str, Chapter] = {
             "Chapter 3, Sec. 3.4: containment of five REMUS 100 AUVs by four leaders "
             "(Figs. 3-2 to 3-4)",
             "mjsync.report.auvs",
+        ),
+        Chapter(
+            "ch4",
+            "Chapter 4, Sec. 4.2.2 and 4.5: communication-delayed PD with self-delayed feedback "
+            "(Table 4-3, Figs. 4-2, 4-4 to 4-6)",
+            "mjsync.report.ch4",
         ),
     )
 }
