@@ -195,7 +195,8 @@ class _Channels:
         self.links: list[int] = []  # the groups that are links (not echoes)
         self.unused: list[np.ndarray] = []
         self.drawn: list[np.ndarray] = []
-        self.delays: list[list[np.ndarray]] = []  # per group, the delays of the steps run
+        self.delays: list[list[np.ndarray]] = []  # per link group, the delays of the steps run
+        self.steps_run = 0
 
     def add_links(self, specs: Sequence[ChannelSpec], pairs: Sequence[tuple[str, str]],
                   seed: int) -> None:  # fmt: skip
@@ -252,9 +253,11 @@ class _Channels:
 
     def used(self, steps: int) -> None:
         """The kernel ran `steps` of the steps of the last bundle: keep the rest's draws."""
-        for g, d in enumerate(self.drawn):
-            self.delays[g].append(self.groups[g][0].delays(d[:steps]))
+        for g in self.links:  # the links' delays (an ideal link's are 0: none kept)
+            if self.groups[g][0].n_draws:
+                self.delays[g].append(self.groups[g][0].delays(self.drawn[g][:steps]))
         self.unused = [d[steps:] for d in self.drawn]
+        self.steps_run += steps
 
     def delayed(self) -> bool:
         """Whether any link is not ideal."""
@@ -262,8 +265,7 @@ class _Channels:
 
     def link_delays(self, n_edges: int) -> np.ndarray:
         """(steps run, n_edges) every link's delay at the steps run."""
-        steps = sum(len(d) for d in self.delays[0]) if self.groups else 0
-        out = np.zeros((steps, n_edges))
+        out = np.zeros((self.steps_run, n_edges))
         for g in self.links:
             if self.delays[g]:
                 out[:, self.groups[g][1]] = np.concatenate(self.delays[g])

@@ -73,8 +73,11 @@ class Strict(BaseModel):
 Expr = str | float | int
 
 
+MAX_STEPS = 100_000_000  # physics steps of one run (27.8 h at 1 ms): its tables fit in memory
+
+
 class TimeSpec(Strict):
-    duration: float = Field(gt=0, description="s")
+    duration: float = Field(gt=0, allow_inf_nan=False, description="s")
     dt: float = Field(0.001, gt=0, le=0.1, description="physics step, s")
     control_every: int = Field(1, ge=1, description="physics steps per control step (ZOH)")
     integrator: Literal["Euler", "implicitfast", "implicit", "RK4"] = "Euler"
@@ -490,6 +493,13 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
     def fail(path: str, reason: str) -> ScenarioError:
         return ScenarioError(file, path, reason)
 
+    steps = spec.time.duration / spec.time.dt
+    if steps > MAX_STEPS:
+        raise fail(
+            "time.duration",
+            f"{spec.time.duration:g} s at dt {spec.time.dt:g} s is {steps:.3g} physics steps, "
+            f"more than the {MAX_STEPS:,} one run holds",
+        )
     if spec.time.integrator == "RK4" and not plant.rk4:
         raise fail(
             "time.integrator",

@@ -75,6 +75,8 @@ def test_malformed_yaml_exit_2_one_line(tmp_path: Path, text: str, needle: str) 
         ({"disturbance": {"f1": {"expr": ["1"]}}}, "disturbance.f1.expr", "needs 2 expressions"),
         ({"plant": {"kind": "tank"}}, "plant.kind", "unknown plant kind 'tank'"),
         ({"schema_version": 7}, "schema_version", "1"),
+        ({"time": {"duration": float("inf")}}, "time.duration", "finite"),
+        ({"time": {"duration": 1e9, "dt": 1e-6}}, "time.duration", "more than the 100,000,000"),
     ],
 )
 def test_bad_input_names_file_key_and_reason(variant, overrides, path, reason) -> None:

@@ -6,7 +6,9 @@ Shapes (B lanes, N followers, E follower edges, P pin edges, L leaders, m coordi
 LAW (t, dt, X, inbox, inbox_t, a, eoff, lead, lead_t, b, poff, G, S, env, out) -> None
     X (B, N, F) own broadcasts [q | qd | published], inbox (B, E, F) messages received on the
     follower edges (edges of receiver i: eoff[i]:eoff[i+1], senders ascending), inbox_t (B, E)
-    their send times, a (B, E) edge weights a_e; lead (B, P, 3m) [q_L | q_L' | q_L''] on the
+    the times of the states they carry (a `Law.self_delay` law's inbox has 2E + P rows: then
+    the echo of each follower edge and of each pin, the receiver's own broadcast at its delay
+    estimate of that link), a (B, E) edge weights a_e; lead (B, P, 3m) [q_L | q_L' | q_L''] on the
     pin edges (poff like eoff), lead_t (B, P), b (B, P) pin weights; G (B, N, n_gains) gains,
     S (B, N, n_state) the law's own state; env (n,) int64 addresses of compiled helpers the
     law calls (e.g. numpy's own tanh loop, `Law.env`); out: X itself for `publish`, u (B, N, m)
@@ -17,8 +19,8 @@ CHANNEL (t, k, lo, hi, hist, hist_t, head, count, edges, senders, params, draws,
     Fill out[:, e, lo:hi] and out_t[:, e] for every edge e in `edges` from the senders' history
     hist (B, S, H, F) (ring buffer: slot `head` is the newest, `count` slots valid, stamps
     hist_t (H,)); senders (E,) the sender of every edge; params (len(edges), n_params);
-    draws (K, len(edges), n_draws) this chunk's random numbers of the links (row k: this
-    control step); state (B, len(edges), n_state).
+    draws (K, len(edges), n_draws) this chunk's per-step numbers of the links (random draws,
+    delays; row k: this control step); state (B, len(edges), n_state).
 
 HOOK (k, j, t, lane, qpos, qvel, qfrc, nbad, u, fdata, idata) -> int64
     k control step and j physics step within the chunk, t the time, lane the lane's index in
