@@ -151,6 +151,10 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         sweep = sw.load_sweep(args.sweep, budget=args.budget)
         if args.address and args.backend != "ray":
             raise sw.SweepUsageError("--address is for --backend ray")
+        if not args.refine and (args.refine_points is not None or args.refine_shrink is not None):
+            raise sw.SweepUsageError("--refine-points and --refine-shrink are for --refine")
+        if args.refine and args.budget is not None:
+            raise sw.SweepUsageError("--refine runs the levels it needs: no --budget")
     except sw.SweepUsageError as e:
         print(f"error: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
@@ -170,7 +174,9 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
     try:
         if args.refine:
-            return _refine(sweep, out, run_one, args.refine_points, args.refine_shrink)
+            points = 7 if args.refine_points is None else args.refine_points
+            shrink = 3.0 if args.refine_shrink is None else args.refine_shrink
+            return _refine(sweep, out, run_one, points, shrink)
         outcome = run_one(sweep, out)
     except sw.SweepUsageError as e:
         print(f"error: {e}", file=sys.stderr)
@@ -258,8 +264,8 @@ def parser() -> argparse.ArgumentParser:
         "--refine", action="store_true",
         help="a grid sweep by successive refinement around the best point (levels in --out)",
     )  # fmt: skip
-    s.add_argument("--refine-points", type=int, default=7, help="grid points per axis a level")
-    s.add_argument("--refine-shrink", type=float, default=3.0, help="box shrink per level")
+    s.add_argument("--refine-points", type=int, help="grid points per axis a level (7)")
+    s.add_argument("--refine-shrink", type=float, help="box shrink per level (3)")
     s.set_defaults(fn=cmd_sweep)
     rp = sub.add_parser(
         "report",

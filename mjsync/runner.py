@@ -223,10 +223,13 @@ class _Channels:
         self.delays.append([])
 
     def history(self) -> int:
-        return max(
+        """Ring slots for the groups' largest delay: at most the run's steps + 1 (a read older
+        than the first broadcast is the initial state, held, however old)."""
+        need = max(
             (model.history_steps(specs, self.dt_control, self.t) for model, _, specs, _ in
              self.groups), default=1,
         )  # fmt: skip
+        return min(need, len(self.t) + 1)
 
     def states(self, B: int) -> list[np.ndarray]:
         return [_f64((B, len(edges), model.n_state)) for model, edges, _, _ in self.groups]

@@ -362,7 +362,7 @@ def first_error(file: Path, err: ValidationError, prefix: str = "") -> ScenarioE
     # no member fits: the deepest error is the one inside the member the input was meant for
     e = fitting[0] if fitting else max(errors, key=lambda x: len(_keys(x["loc"])))
     loc = _untagged(tuple(p for p in e["loc"] if not _branch(p)))
-    if e["type"] == "union_tag_invalid":  # the discriminator's key is the one at fault
+    if e["type"] in ("union_tag_invalid", "union_tag_not_found"):  # its key is at fault
         loc = (*loc, e["ctx"]["discriminator"].strip("'"))
     path = key_path(loc)
     if prefix:
@@ -370,7 +370,7 @@ def first_error(file: Path, err: ValidationError, prefix: str = "") -> ScenarioE
     kind = e["type"]
     if kind == "extra_forbidden":
         reason = "unknown key"
-    elif kind == "missing":
+    elif kind in ("missing", "union_tag_not_found"):
         reason = "required key missing"
     else:
         reason = e["msg"]

@@ -99,6 +99,20 @@ def test_a_zero_delay_is_the_ideal_channel_bit_for_bit(variant, model: str) -> N
     assert res.tau is not None and not res.tau.any()
 
 
+def test_a_delay_longer_than_the_run_holds_the_initial_state(variant) -> None:
+    """tau = 1e4 s in a 1 s run: the ring holds the run (not 1e7 slots), every message is the
+    sender's initial state."""
+    runner = Runner(load(variant({**SHORT, "comms": {"default": {"model": "constant",
+                                                                 "tau": 1e4}}})))  # fmt: skip
+    assert runner._net.hist.shape[2] == runner.n_ctrl + 1
+    res = runner.run()[0]
+    q0 = res.q[0]
+    again = Runner(load(variant({**SHORT, "comms": {"default": {"model": "constant",
+                                                                "tau": 5.0}}})))  # fmt: skip
+    assert np.array_equal(again.run()[0].u, res.u)  # both only ever see the initial states
+    assert np.array_equal(q0, res.q[0])
+
+
 def test_every_message_is_from_the_past(tmp_path) -> None:
     """Over the first steps of the Table 4-2 arms: every stamp <= t, and >= t - the largest
     delay (or the held initial state)."""
@@ -139,7 +153,7 @@ def _lossy(p_or_chain: dict, delay: float = 0.0) -> tuple[np.ndarray, np.ndarray
     params = model.params([spec], DT)
     hist = np.zeros((1, 1, H, 2))
     hist_t = np.zeros(H)
-    state = np.zeros((1, 1, 2))
+    state = np.zeros((1, 1, model.n_state))
     out, out_t = np.zeros((1, 1, 2)), np.full((1, 1), -1.0)
     flags, stamps = np.zeros(K, bool), np.zeros(K)
     for k in range(K):
@@ -164,6 +178,21 @@ def test_bernoulli_loss_holds_the_last_message_and_its_age() -> None:
     np.testing.assert_array_equal(stamps[flags], t[flags])
     again, _ = _lossy({"p": 0.3})
     assert np.array_equal(flags, again)
+
+
+def test_loss_without_delay_in_the_loop(variant) -> None:
+    """A lossy link of delay 0 (a one-slot ring) loses messages too: the receiver's stamps lag
+    t on about half of the steps, on every link, and never lead it."""
+    runner = Runner(load(variant({**SHORT, "comms": {"default": {"model": "loss", "p": 0.5}}})))
+    assert runner._net.hist.shape[2] == 1
+    lagging = []
+    for k in range(400):
+        runner.control_step(k * DT)
+        stamps = runner._net.inbox_t[0]
+        assert (stamps <= k * DT).all()
+        lagging.append(stamps < k * DT)
+    share = np.mean(lagging[1:], axis=0)
+    assert ((share > 0.4) & (share < 0.6)).all(), share
 
 
 def test_gilbert_elliott_loss_comes_in_bursts() -> None:
@@ -222,6 +251,14 @@ def test_bad_channels_name_key_and_reason(variant, channel, path, reason) -> Non
         load(p)
     assert err.value.path == path, str(err.value)
     assert reason in err.value.reason, str(err.value)
+
+
+def test_a_channel_without_its_model_names_the_key(variant) -> None:
+    link = {"from": "f1", "to": "f2", "channel": {"tau": 0.1}}
+    with pytest.raises(ScenarioError) as err:
+        load(variant({**SHORT, "comms": {"links": [link]}}))
+    assert err.value.path == "comms.links[0].channel.model", str(err.value)
+    assert err.value.reason == "required key missing"
 
 
 @pytest.mark.parametrize(

@@ -155,13 +155,15 @@ def ring_scenario(tmp_path, law: str, channel: str):
 def controls(loaded, perturb: int | None, leader_shift: float = 0.0) -> np.ndarray:
     """u (N, m) after a perturbation held long enough to cross any link's delay, from a random
     state (fixed: no physics): agent `perturb`'s state and the leader shifted from step 2 on,
-    then as many steps as the longest history holds."""
+    then as many steps as the longest history holds and 20 more."""
     runner = Runner(loaded)
     d = runner.datas[0]
     rng = np.random.default_rng(11)
     d.qpos[:] = rng.uniform(-1, 1, d.qpos.shape)
     d.qvel[:] = rng.uniform(-1, 1, d.qvel.shape)
-    steps = 3 + max(runner._net.hist.shape[2], runner._net.lhist.shape[2])
+    # 20 steps more: a lossy link delivers at least once after the perturbation (its chain's
+    # longest bad spell in this test is far shorter)
+    steps = 23 + max(runner._net.hist.shape[2], runner._net.lhist.shape[2])
     U = np.zeros(0)
     for k in range(steps):
         t = k * runner.dt_control

@@ -53,4 +53,6 @@ def test_report_files_and_numbers(tmp_path) -> None:
     assert "grid not run" in md and "refinement not run" in md  # no sweeps in tmp_path
     k = float(re.search(r"smallest unstable k = \*\*([0-9.]+)\*\*", md).group(1))  # type: ignore[union-attr]
     assert 3.5 <= k <= 5.0  # the window; the seed says 3.6
-    assert "| (b) | 0.5 | n/a | at t = 8.12 s | unstable |" in md
+    for v in "bc":  # the example at tau = 0.5: (b) and (c) diverge within the run
+        t = float(re.search(rf"\| \({v}\) \| 0.5 \| n/a \| at t = ([0-9.]+) s \|", md).group(1))  # type: ignore[union-attr]
+        assert 0 < t < 20

@@ -15,8 +15,7 @@ import yaml
 
 from mjsync.cli import main
 from mjsync.paths import scenarios_dir
-from mjsync.scenario import ScenarioError
-from mjsync.sweep import load_sweep
+from mjsync.sweep import SweepUsageError, load_sweep
 from mjsync.sweep.refine import level_indices, refine
 from mjsync.sweep.spec import grid_axis
 
@@ -65,10 +64,47 @@ def test_refinement_finds_the_grid_minimum_of_a_bowl(tmp_path) -> None:
     assert json.loads((tmp_path / "refine.json").read_text()) == json.loads(json.dumps(summary))
 
 
+@pytest.mark.parametrize(("points", "shrink"), [(3, 1.5), (4, 1.9), (3, 1.01), (7, 3.0)])
+def test_every_box_is_smaller_than_the_last_and_the_search_ends(tmp_path, points, shrink) -> None:
+    sweep = load_sweep(scenarios_dir() / "sweeps" / "ch4_grid_c.yaml")
+    axes = {n: grid_axis(g) for n, g in sweep.spec.gains.items()}
+    opt = {"k": axes["k"][1], "lam": axes["lam"][148], "kappa1": axes["kappa1"][50]}
+    run_level, _ = _bowl(opt)
+    summary = refine(sweep, tmp_path, run_level, points=points, shrink=shrink)
+    assert len(summary["levels"]) < 64
+    assert all(v <= points for v in summary["levels"][-1]["points"].values())
+    sizes = [np.prod([b[1] - b[0] + 1 for b in lv["box"].values()]) for lv in summary["levels"]]
+    assert all(b < a for a, b in itertools.pairwise(sizes))
+    # each level holds the best point so far, so the levels' bests never get worse
+    costs = [lv["best"]["cost"] for lv in summary["levels"]]
+    assert all(b <= a for a, b in itertools.pairwise(costs))
+    assert summary["best"]["cost"] == min(costs)
+
+
+def test_level_indices_keep_the_centre() -> None:
+    assert level_indices(10, 14, 4) == [10, 11, 13, 14]
+    assert level_indices(10, 14, 4, centre=12) == [10, 11, 12, 13, 14]
+    assert 1 in level_indices(0, 51, 7, centre=1)
+    assert level_indices(0, 51, 7, centre=1)[:3] == [0, 1, 8]
+
+
 def test_refine_needs_a_grid_sweep(tmp_path) -> None:
     sweep = load_sweep("ch2_rise")
-    with pytest.raises(ScenarioError, match="refines a grid sweep"):
+    with pytest.raises(SweepUsageError, match="refines a grid sweep"):
         refine(sweep, tmp_path, _bowl({})[0])
+    grid = load_sweep(scenarios_dir() / "sweeps" / "ch4_grid_c.yaml")
+    with pytest.raises(SweepUsageError, match="points >= 3"):
+        refine(grid, tmp_path, _bowl({})[0], points=2)
+
+
+@pytest.mark.parametrize(
+    "extra", [["--refine-points", "5"], ["--refine", "--budget", "9"], ["--refine-shrink", "2"]]
+)
+def test_refine_options_are_checked(extra, capsys) -> None:
+    args = ["sweep", str(scenarios_dir() / "sweeps" / "ch4_grid_c.yaml"), *extra]
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: ") and err.count("\n") == 1
 
 
 def test_refine_runs_real_levels_through_the_cli(tmp_path) -> None:

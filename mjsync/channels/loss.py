@@ -9,7 +9,8 @@ always delivered. Delivered messages travel with a constant delay, read as in
     lost_k  with probability loss_good (good) or loss_bad (bad)
 
 Params (edges, 5): [dt, p_gb, p_bg, loss_good, loss_bad]; draws (K, edges, 3): [tau, switch,
-loss] uniform in [0, 1) for the last two; state (B, edges, 2): [bad, delivered this step].
+loss] uniform in [0, 1) for the last two; state (B, edges, 3): [bad, delivered this step,
+started].
 """
 
 from __future__ import annotations
@@ -61,9 +62,10 @@ def read_lossy(t, k, lo, hi, hist, hist_t, head, count, edges, senders, params, 
     for b in range(out.shape[0]):
         for g in range(edges.shape[0]):
             if lo == 0:
-                if count == 1:
+                if state[b, g, 2] == 0.0:  # the first broadcast: delivered, the chain good
                     state[b, g, 0] = 0.0
                     state[b, g, 1] = 1.0
+                    state[b, g, 2] = 1.0
                 else:
                     bad = state[b, g, 0] != 0.0
                     if bad:
@@ -85,7 +87,7 @@ class Loss(DelayModel):
     kernel: ClassVar[object] = staticmethod(read_lossy)
     n_params: ClassVar[int] = 5
     n_draws: ClassVar[int] = 3
-    n_state: ClassVar[int] = 2
+    n_state: ClassVar[int] = 3
     description: ClassVar[str] = "Bernoulli or Gilbert-Elliott packet loss, a constant delay"
 
     @classmethod

@@ -293,7 +293,7 @@ def _boundary_figure(ks: np.ndarray, growth: np.ndarray, grid: Grid | None, path
         ok = sel & (grid.status[:, j] == 0)
         ax2.semilogy(grid.k[ok], grid.J[ok, j], ".-", lw=0.7, ms=3, label="J of the grid")
         div = sel & (grid.status[:, j] == 2)
-        if div.any():
+        if div.any() and ok.any():
             ax2.plot(
                 grid.k[div],
                 np.full(div.sum(), np.nanmax(grid.J[ok, j])),
@@ -551,12 +551,13 @@ def _rules_text(refine: Any, refine_pc: Any, scan: dict[str, np.ndarray]) -> str
             f"{100 * abs(p / u - 1):.1f} % {word}."
         )
     for rule, J in scan.items():
-        ok = np.flatnonzero(~np.isnan(J))
-        if len(ok):
-            i = int(ok[np.argmin(J[ok])])
+        div = np.flatnonzero(np.isnan(J))
+        first = 0 if len(div) == 0 else int(div[-1]) + 1  # after the last diverged run
+        if first < len(J):
+            i = first + int(np.argmin(J[first:]))
             parts.append(
                 f"{rule}: in the scan of kappa1 at k = 30, lambda = 15 (kappa_c.png) no run "
-                f"diverges from kappa1 = {KAPPA_SCAN[ok[0]]:g} on, the least J is {fmt(J[i])} "
+                f"diverges from kappa1 = {KAPPA_SCAN[first]:g} on, the least J is {fmt(J[i])} "
                 f"at kappa1 = {KAPPA_SCAN[i]:g}."
             )
     return " ".join(parts)
