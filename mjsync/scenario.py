@@ -150,7 +150,7 @@ class LeaderSpec(Strict):
 
 
 class WeightsSpec(Strict):
-    a: float = Field(1.0, gt=0, description="a_ij of edges listed without a weight")
+    a: float = Field(1.0, gt=0, allow_inf_nan=False, description="a_ij of unweighted edges")
 
 
 class GeneratorSpec(Strict):
@@ -226,7 +226,7 @@ class Scenario(Strict):
     schema_version: Literal[1]
     name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
     description: str = ""
-    seed: int = 0
+    seed: int = Field(0, ge=0, description="the scenario's random seed")
     time: TimeSpec
     plant: PlantSpec
     agents: Annotated[list[AgentSpec], Field(min_length=1)] | AgentsGenerator
@@ -302,9 +302,13 @@ _StrictLoader.add_constructor(
 
 def read_yaml(path: Path) -> Any:
     try:
-        text = path.read_text()
+        text = path.read_text(encoding="utf-8")
     except OSError as e:
         raise ScenarioError(path, "", f"cannot read file: {e.strerror or e}") from None
+    except UnicodeDecodeError as e:
+        raise ScenarioError(
+            path, "", f"not UTF-8 text: byte 0x{e.object[e.start]:02x} at offset {e.start}"
+        ) from None
     try:
         return yaml.load(text, Loader=_StrictLoader)
     except yaml.YAMLError as e:
@@ -538,6 +542,13 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
                 raise fail(f"{where}.{key}", f"needs {m} values ({', '.join(plant.coords)})")
             if val is not None and not all(math.isfinite(v) for v in val):
                 raise fail(f"{where}.{key}", "values must be finite")
+            bound = spec.divergence.max_abs_state
+            if key != "offset" and val is not None and max(map(abs, val), default=0) > bound:
+                raise fail(
+                    f"{where}.{key}",
+                    f"beyond divergence.max_abs_state = {bound:g}: the run would stop as "
+                    "diverged at t = 0",
+                )
         q0[a.name] = np.array(a.q0 if a.q0 is not None else np.zeros(m), dtype=float)
         qd0[a.name] = np.array(a.qd0 if a.qd0 is not None else np.zeros(m), dtype=float)
     offsets = {
@@ -568,8 +579,8 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
                     f"network.edges[{k}]", f"unknown follower '{end}' (followers: {fol_list})"
                 )
         w = e[2] if len(e) == 3 else net.weights.a
-        if w <= 0:
-            raise fail(f"network.edges[{k}]", f"weight must be > 0, got {w}")
+        if not (0 < w < math.inf):
+            raise fail(f"network.edges[{k}]", f"weight must be finite and > 0, got {w}")
         edges.append((e[0], e[1], float(w)))
     for i, row in net.pins.items():
         if i not in known:
@@ -580,8 +591,8 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
                     f"network.pins.{i}.{ldr}",
                     f"unknown leader '{ldr}' (leaders: {', '.join(lnames)})",
                 )
-            if w <= 0:
-                raise fail(f"network.pins.{i}.{ldr}", f"pin weight must be > 0, got {w}")
+            if not (0 < w < math.inf):
+                raise fail(f"network.pins.{i}.{ldr}", f"pin weight must be finite and > 0, got {w}")
     try:
         graph = Graph.build(names, lnames, edges, net.pins, directed=net.directed)
     except GraphError as e:
@@ -680,7 +691,9 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
             if isinstance(b, list) and (not vector_metric or len(b) != m):
                 want = f"a list of {m} bounds" if vector_metric else "one number"
                 raise fail(f"checks[{k}].{key}", f"{c.metric} takes {want}")
-            if isinstance(b, float) and not math.isfinite(b):
+            if not all(
+                math.isfinite(v) for v in (b if isinstance(b, list) else [b] * (b is not None))
+            ):
                 raise fail(f"checks[{k}].{key}", "bound must be finite")
     if spec.time.dt * spec.time.control_every > T:
         raise fail("time", "control period dt * control_every exceeds the duration")
@@ -877,5 +890,7 @@ def load(path: str | Path, seed: int | None = None) -> Loaded:
     file = Path(path)
     spec = parse(read_scenario(file), file)
     if seed is not None:
+        if seed < 0:
+            raise ScenarioError(file, "seed", f"--seed must be >= 0, got {seed}")
         spec = spec.model_copy(update={"seed": int(seed)})
     return resolve(spec, file)

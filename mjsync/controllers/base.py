@@ -33,9 +33,10 @@ Array = np.ndarray
 
 
 class Gains(BaseModel):
-    """Base of every law's gain model: strict, unknown keys are errors."""
+    """Base of every law's gain model: strict types, finite numbers, unknown keys are errors."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    # strict: "50" or true is not a number; a gain or parameter must be finite
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True, allow_inf_nan=False)
 
 
 class Law:

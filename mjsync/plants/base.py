@@ -24,9 +24,11 @@ def _parsed(path: str) -> mujoco.MjSpec:
 
 
 class PlantParams(BaseModel):
-    """Base of every plant's parameter model: strict, unknown keys are errors."""
+    """Base of every plant's parameter model: strict types, finite numbers, unknown keys are
+    errors."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    # strict: "50" or true is not a number; a gain or parameter must be finite
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True, allow_inf_nan=False)
 
 
 class AgentElements(Protocol):

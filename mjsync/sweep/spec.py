@@ -245,11 +245,13 @@ def _check_gains(file: Path, spec: SweepSpec, base: Loaded) -> None:
             if g.scale == "log" and g.low <= 0:
                 raise ScenarioError(file, f"{where}.low", f"scale log needs low > 0, got {g.low:g}")
             candidates = [(f"{where}.low", g.low), (f"{where}.high", g.high)]
+        integer = model.model_fields[name].annotation is int
         for path, v in candidates:
             if not math.isfinite(v):
                 raise ScenarioError(file, path, f"must be finite, got {v}")
             try:
-                model.model_validate({**ctl.gains, name: v})
+                # an integer gain gets the sampled value rounded (Sweep.gains)
+                model.model_validate({**ctl.gains, name: round(v) if integer else v})
             except ValidationError as err:
                 mine = [e for e in err.errors() if e["loc"][:1] == (name,)]
                 if mine:

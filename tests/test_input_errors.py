@@ -1,0 +1,69 @@
+"""Inputs that used to get through the loader (a traceback, or a run that "diverged"), each now
+a one-line error naming the file, the key and the reason (exit 2)."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+import yaml
+
+from mjsync.cli import main
+from mjsync.scenario import ScenarioError, load
+from tests.conftest import DEFAULT
+
+INF, NAN = math.inf, math.nan
+ARM = {"p1": 3.7, "p2": 0.22, "p3": 0.19, "fd1": 5.3, "fd2": 1.1}
+
+
+def _agents(**changes) -> list[dict]:
+    raw = yaml.safe_load(DEFAULT.read_text())["agents"]
+    raw[0] = {**raw[0], **changes}
+    return raw
+
+
+@pytest.mark.parametrize(
+    ("overrides", "path", "reason"),
+    [
+        ({"network": {"edges": [["f1", "f2", INF], ["f1", "f3"], ["f2", "f3"], ["f3", "f4"]]}},
+         "network.edges[0]", "finite and > 0, got inf"),
+        ({"network": {"pins": {"f1": {"L": NAN}}}}, "network.pins.f1.L", "finite and > 0"),
+        ({"network": {"pins": {"f1": {"L": INF}}}}, "network.pins.f1.L", "finite and > 0"),
+        ({"network": {"weights": {"a": INF}}}, "network.weights.a", "finite number"),
+        ({"controller": {"gains": {"k": INF}}}, "controller.gains.k", "finite number"),
+        ({"controller": {"gains": {"k": "50"}}}, "controller.gains.k", "valid number (got '50')"),
+        ({"controller": {"gains": {"k": True}}}, "controller.gains.k", "valid number (got True)"),
+        ({"agents": _agents(params={**ARM, "p1": INF})}, "agents[0].params.p1", "finite number"),
+        ({"agents": _agents(q0=[1e308, 0.0])}, "agents[0].q0", "beyond divergence.max_abs_state"),
+        ({"checks": [{"metric": "max_abs_u", "max": [500, NAN]}]}, "checks[0].max",
+         "bound must be finite"),
+        ({"seed": -1}, "seed", "greater than or equal to 0"),
+    ],
+)  # fmt: skip
+def test_bad_values_are_input_errors(variant, overrides, path, reason) -> None:
+    with pytest.raises(ScenarioError) as err:
+        load(variant(overrides))
+    assert err.value.path == path, str(err.value)
+    assert reason in err.value.reason, str(err.value)
+
+
+def test_not_utf8_is_one_line(tmp_path, capsys) -> None:
+    p = tmp_path / "latin1.yaml"
+    p.write_bytes(DEFAULT.read_bytes().replace(b"Seed", b"S\xe9ed", 1))
+    assert main(["validate", str(p)]) == 2
+    err = capsys.readouterr().err
+    assert err == f"error: {p}: not UTF-8 text: byte 0xe9 at offset {err.split()[-1]}\n"
+
+
+def test_negative_seed_on_the_command_line(capsys) -> None:
+    assert main(["run", str(DEFAULT), "--seed", "-1", "--no-record"]) == 2
+    assert capsys.readouterr().err == f"error: {DEFAULT}: seed: --seed must be >= 0, got -1\n"
+
+
+def test_no_mujoco_log_is_written(variant, tmp_path, monkeypatch) -> None:
+    """An infinite plant parameter is refused before MuJoCo sees it (it would write
+    MUJOCO_LOG.TXT into the working directory)."""
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(ScenarioError):
+        load(variant({"agents": _agents(params={**ARM, "fd1": INF})}))
+    assert not (tmp_path / "MUJOCO_LOG.TXT").exists()
