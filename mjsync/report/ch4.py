@@ -517,6 +517,7 @@ def _text(ex, arms, J, per_channel, grids, refine, refine_pc, scan, k_unstable, 
         "",
         *md_table(["", "search", "k, lambda", "kappa1", "J"], opt_rows),
         "",
+        *_optima_text(grids, refine),
         "## (b): the stability boundary in k at lambda = 15",
         "",
         f"The small-signal test (leader at rest, no disturbance, followers {PERTURB} rad off, "
@@ -561,3 +562,22 @@ def _rules_text(refine: Any, refine_pc: Any, scan: dict[str, np.ndarray]) -> str
                 f"at kappa1 = {KAPPA_SCAN[i]:g}."
             )
     return " ".join(parts)
+
+
+def _optima_text(grids: dict[str, Grid | None], refine: Any) -> list[str]:
+    """(c)'s optimum against (a)'s and (b)'s, when all three searches are there."""
+    best = {v: None if g is None else g.best() for v, g in grids.items()}
+    if refine is None or refine["best"] is None or best["a"] is None or best["b"] is None:
+        return []
+    Jc = refine["best"]["cost"]
+    seed = " and ".join(
+        f"the seed's ({v}) k = {SEED_TABLE[v][0]:g}, lambda = {SEED_TABLE[v][1]:g}"
+        for v in "ab"
+        if math.isclose(best[v][0], SEED_TABLE[v][0]) and math.isclose(best[v][1], SEED_TABLE[v][1])
+    )
+    return [
+        f"At the optima, (c) is {_pct(1 - Jc / best['a'][2])} better than (a) and "
+        f"{_pct(1 - Jc / best['b'][2])} better than (b) (the seed: 12.5 % and 58.8 %)."
+        + (f" The grids land on {seed}." if seed else ""),
+        "",
+    ]
