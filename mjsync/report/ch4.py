@@ -237,8 +237,9 @@ def _examples_figure(reps: dict[str, RunReport], path: Path, tau: str) -> Path:
 
 def _grid_figure(g: Grid, path: Path, title: str) -> Path:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.colors import LogNorm
+    from matplotlib.colors import ListedColormap, LogNorm
     from matplotlib.figure import Figure
+    from matplotlib.patches import Patch
 
     fig = Figure(figsize=(8.0, 5.0), layout="constrained")
     FigureCanvasAgg(fig)
@@ -253,13 +254,19 @@ def _grid_figure(g: Grid, path: Path, title: str) -> Path:
         shading="nearest",
     )
     bad = g.status == 2
+    handles = []
     if bad.any():
-        ii, jj = np.nonzero(bad)
-        ax.scatter(g.lam[jj], g.k[ii], s=0.3, c="r", marker=".", linewidths=0, label="diverged")
-        ax.legend(loc="lower left", fontsize=8, markerscale=20)
+        ax.pcolormesh(g.lam, g.k, np.where(bad, 1.0, np.nan), cmap=ListedColormap(["#f2b8b8"]),
+                      shading="nearest")  # fmt: skip
+        handles.append(Patch(color="#f2b8b8", label="diverged"))
     best = g.best()
     if best is not None:
-        ax.plot(best[1], best[0], "w*", ms=12, mec="k")
+        label = f"least J: k = {best[0]:g}, lambda = {best[1]:g}"
+        (star,) = ax.plot(best[1], best[0], "w*", ms=14, mec="k", clip_on=False, zorder=5,
+                          ls="none", label=label)  # fmt: skip
+        handles.append(star)
+    if handles:
+        ax.legend(handles=handles, loc="lower left", fontsize=8)
     fig.colorbar(im, ax=ax, label="J (rad)")
     ax.set_xlabel("lambda")
     ax.set_ylabel("k")
