@@ -107,7 +107,7 @@ class Loss(DelayModel):
         cls, specs: Sequence[ChannelSpec], rngs: Sequence[np.random.Generator], t: np.ndarray
     ) -> np.ndarray:
         out = np.zeros((len(t), len(specs), 3))
-        for g, (spec, rng) in enumerate(zip(specs, rngs, strict=True)):
-            out[:, g, 0] = spec.delay  # type: ignore[attr-defined]
+        out[..., :1] = super().draws(specs, rngs, t)  # the delay (draws nothing)
+        for g, rng in enumerate(rngs):
             out[:, g, 1:] = rng.random((len(t), 2))
         return out
