@@ -18,7 +18,7 @@ from mjsync.job import RunReport, run
 from mjsync.paths import resolve_scenario
 from mjsync.scenario import Loaded, ScenarioError, load
 
-EXIT_OK, EXIT_FAIL, EXIT_BAD_INPUT = 0, 1, 2
+EXIT_OK, EXIT_FAIL, EXIT_BAD_INPUT, EXIT_RUN_FAILED = 0, 1, 2, 3
 
 
 def _fmt(v: object) -> str:
@@ -46,7 +46,9 @@ def print_report(rep: RunReport) -> None:
         w = L.windows[name]
         print(f"  {name:<22} {_fmt(value):>22}   [{w[0]:g}, {w[1]:g}]")
     if r.divergence is not None:
-        print(f"  DIVERGED: {r.divergence}")
+        print(f"  DIVERGED: {r.divergence}" + (" (expected)" if rep.expects_divergence else ""))
+    if r.failed is not None:
+        print(f"  FAILED: {r.failed}")
     for c in rep.checks:
         print(f"  {'PASS' if c.passed else 'FAIL'} {c.name} = {_fmt(c.value)} (bound {c.bound})")
     sim = r.steps * ts.dt
@@ -60,28 +62,35 @@ def cmd_run(args: argparse.Namespace) -> int:
     rep = run(loaded, out, record=not args.no_record)
     print_report(rep)
     print("  wrote " + ", ".join(str(f) for f in rep.files))
+    if rep.failed:
+        return EXIT_RUN_FAILED
     return EXIT_OK if rep.passed else EXIT_FAIL
 
 
 def cmd_check(args: argparse.Namespace) -> int:
     loaded_all = _load_all(args.scenarios, args.seed)
-    failed = []
+    failed, code = [], EXIT_OK
     for loaded in loaded_all:
         out = Path(args.out) / loaded.spec.name if args.out else None
         rep = run(loaded, out, record=False)
         print_report(rep)
         if not loaded.spec.checks:
             print(f"  note: {loaded.file} has no checks")
-        if rep.result.divergence is not None and not rep.expects_divergence:
-            failed.append(f"{loaded.file}: {rep.result.divergence}")
-        failed += [
+        if rep.failed:
+            why = rep.result.failed or rep.result.divergence
+            failed.append(f"{loaded.file}: {why}")
+            code = EXIT_RUN_FAILED
+        bad = [
             f"{loaded.file}: check {c.name} = {_fmt(c.value)} violates {c.bound}"
             for c in rep.checks
             if not c.passed
         ]
+        failed += bad
+        if bad and code == EXIT_OK:
+            code = EXIT_FAIL
     for line in failed:
         print(f"FAILED {line}", file=sys.stderr)
-    return EXIT_FAIL if failed else EXIT_OK
+    return code
 
 
 def cmd_validate(args: argparse.Namespace) -> int:

@@ -31,8 +31,13 @@ class RunReport:
         return any(c.metric == "diverged_at" for c in self.loaded.spec.checks)
 
     @property
+    def failed(self) -> bool:
+        """The run diverged where no check expected it, or failed at run time (exit 3)."""
+        return (self.diverged and not self.expects_divergence) or self.result.failed is not None
+
+    @property
     def passed(self) -> bool:
-        return (not self.diverged or self.expects_divergence) and all(c.passed for c in self.checks)
+        return not self.failed and all(c.passed for c in self.checks)
 
     def metrics_json(self) -> dict[str, object]:
         r = self.result
@@ -46,6 +51,8 @@ class RunReport:
             if r.divergence is None
             else {"t": r.divergence.t, "agent": r.divergence.agent, "reason": r.divergence.reason},
             "aborted": r.aborted,
+            "failed": r.failed,
+            "partial": r.divergence is not None or r.aborted is not None or r.failed is not None,
             "wall_time_s": self.wall_time_s,
             "loop_time_s": r.loop_time_s,
             "steps": r.steps,

@@ -29,6 +29,7 @@ from mjsync.channels import CHANNELS, ChannelSpec
 from mjsync.channels.echo import Echo
 from mjsync.controllers import CONTROLLERS, Gains
 from mjsync.controllers.base import formation_bias, receivers
+from mjsync.expr import ExprError
 from mjsync.loop import kernel as K
 from mjsync.loop.arrays import LawArgs, Net, Rec, Sim, keep_lanes
 from mjsync.loop.ffi import LaneMemory, mj_step_address
@@ -85,6 +86,7 @@ class Result:
     links: list[str] = field(default_factory=list)  # "j->i" of the columns of tau, tau_hat
     tau: np.ndarray | None = None  # (T, n_links) each link's delay (None: every link ideal)
     tau_hat: np.ndarray | None = None  # (T, n_links) its receiver's estimate
+    failed: str | None = None  # a run-time failure (an expression not finite): when and why
 
     @property
     def error(self) -> np.ndarray:
@@ -354,8 +356,9 @@ class Runner:
         # act through its model, e.g. hydrodynamics, read what the others applied); divergence
         # before any other stop
         self.disturbance = Disturbance(
-            [L.disturbances.get(i) for i in L.followers], self.dadr, tspec.dt, tspec.control_every
-        )
+            [L.disturbances.get(i) for i in L.followers], self.dadr, tspec.dt,
+            tspec.control_every, names=list(L.followers),
+        )  # fmt: skip
         bound = L.spec.divergence.max_abs_state
         body = (
             [L.plant.body_disturbance(self.world, L.body_disturbances, L.spec.seed, tspec.dt,
@@ -397,8 +400,12 @@ class Runner:
         m = self.m
         if out is None:
             out = np.empty((len(t), len(self.loaded.leaders), 3 * m))
-        for li, traj in enumerate(self.loaded.leaders.values()):
-            for j, part in enumerate(traj.sample(t)):
+        for li, (name, traj) in enumerate(self.loaded.leaders.items()):
+            try:
+                parts = traj.sample(t)
+            except ExprError as e:
+                raise ExprError(f"leader {name}: {e}") from None
+            for j, part in enumerate(parts):
                 out[:, li, j * m : (j + 1) * m] = part
         return out
 
@@ -460,13 +467,32 @@ class Runner:
 
         compiled: list[Any] = []  # the kernel's compiled entry point, once typed
 
-        def chunk_of(k0: int, k1: int, lead: np.ndarray) -> int:
+        def prepared(k0: int, k1: int) -> tuple[np.ndarray, tuple]:
+            """The leaders' rows and the hooks' tables of steps k0..k1-1 (ExprError where an
+            expression is not finite)."""
+            lead = self.leader_rows(np.arange(k0, k1) * self.dt_control, lead_buf[: k1 - k0])
+            return lead, self._hooks(k0, k1)
+
+        def first_failing(k0: int, k1: int) -> int:
+            """The first step of k0..k1-1 whose tables fail (they do for k0..k1-1)."""
+            lo, hi = k0, k1  # tables of lo..mid-1 fine or not: bisect on the end
+            while hi - lo > 1:
+                mid = (lo + hi) // 2
+                try:
+                    prepared(k0, mid)
+                    lo = mid
+                except ExprError:
+                    hi = mid
+            return lo
+
+        def chunk_of(k0: int, k1: int, lead: np.ndarray, hooks: tuple | None = None) -> int:
             """Control steps k0..k1-1 in the kernel; the next k (earlier if a lane stopped).
             The first call types the arguments (numba's dispatcher: ~2 ms for these nested
             tuples); later calls go to the compiled function directly, their types being the
             same by construction (same tuples, arrays of the same kinds)."""
+            hooks = self._hooks(k0, k1) if hooks is None else hooks
             args = (k0, k1, timing, self._sim, self._net, self._law, self._chans(k0, k1),
-                    self._hooks(k0, k1), rec, lead)  # fmt: skip
+                    hooks, rec, lead)  # fmt: skip
             if not compiled:
                 out = K.run_chunk(*args)
                 sig = tuple(K.run_chunk.typeof_pyval(a) for a in args)
@@ -481,15 +507,23 @@ class Runner:
         aborted: list[str | None] = [None] * B
         stages = {1: self._hooks_of("after_control"), 2: self._hooks_of("after_step")}
         k = 0
-        lead_buf = _touched((min(n, chunk), nL, 3 * m))
+        failed: str | None = None
+        lead_buf = _touched((max(1, min(n, chunk)), nL, 3 * m))
         with _compiled_calls():  # load (or compile, once) the kernel: not the loop's time
             chunk_of(0, 0, self.leader_rows(np.zeros(0)))
         t0 = time.perf_counter()
         with _compiled_calls() as calls:
             while k < n and len(self._sim.lane_id):
                 k1 = min(n, k + chunk)
-                lead = self.leader_rows(np.arange(k, k1) * self.dt_control, lead_buf[: k1 - k])
-                k_next = chunk_of(k, k1, lead)
+                try:
+                    lead, hooks = prepared(k, k1)
+                except ExprError as e:  # a run-time failure: run up to its step, then stop
+                    k1 = first_failing(k, k1)
+                    failed = f"failed at t = {k1 * self.dt_control:g} s: {e}"
+                    if k1 == k:
+                        break
+                    lead, hooks = prepared(k, k1)
+                k_next = chunk_of(k, k1, lead, hooks)
                 calls.check()
                 self.fol_channels.used(k_next - k)
                 self.pin_channels.used(k_next - k)
@@ -515,7 +549,15 @@ class Runner:
                     done[lid] = ks + 1
                 if hit.any():
                     self._keep(~hit)
+                if failed is not None and k_next < k1:  # a lane stopped first: go on to it
+                    failed = None
                 k = k_next
+                if failed is not None:
+                    break
+        failures: list[str | None] = [None] * B
+        if failed is not None:
+            for lid in self._sim.lane_id:  # the lanes still running stop where it failed
+                done[lid], failures[lid] = k, failed
         loop_time = time.perf_counter() - t0
         reference = None
         if self.law.containment:
@@ -543,6 +585,7 @@ class Runner:
                 frames=fr if b == 0 else None,
                 divergence=divergence[b],
                 aborted=aborted[b],
+                failed=failures[b],
                 loop_time_s=loop_time,
                 steps=int(steps[b]),
                 reference=None if reference is None else reference[: done[b]],

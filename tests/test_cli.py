@@ -11,6 +11,8 @@ import numpy as np
 import pytest
 
 from mjsync.cli import main
+from mjsync.runner import Runner
+from mjsync.scenario import load
 from tests.conftest import SHORT, SHORT_METRICS
 
 
@@ -138,13 +140,40 @@ def test_divergence_detected_reported_and_outputs_kept(variant, tmp_path: Path) 
     )
     out = tmp_path / "div"
     r = mjsync("run", str(p), "--out", str(out))
-    assert r.returncode == 1
+    assert r.returncode == 3
     assert "DIVERGED: diverged at t = " in r.stdout and "agent f" in r.stdout
     m = json.loads((out / "metrics.json").read_text())
-    assert m["diverged"] is True and 0 < m["divergence"]["t"] < 3.0
+    assert m["diverged"] is True and 0 < m["divergence"]["t"] < 3.0 and m["partial"] is True
     z = np.load(out / "trajectory.npz")
     assert 0 < len(z["t"]) < 3000  # what ran before the divergence is kept
     assert (out / "recording.rrd").exists()
+
+
+@pytest.mark.parametrize(
+    ("expr", "t_fail"), [("log(0.5 - t)", 0.5), ("sqrt(t - 2)", 0.0), ("sqrt(0.25 - t)", 0.25)]
+)
+def test_an_expression_failing_at_run_time_exits_3_and_keeps_what_ran(
+    variant, tmp_path: Path, expr: str, t_fail: float
+) -> None:
+    p = variant({**SHORT, "leaders": [{"name": "L", "trajectory": {"expr": [expr, "cos(t)"]}}]})
+    out = tmp_path / "fail"
+    assert main(["run", str(p), "--out", str(out)]) == 3
+    m = json.loads((out / "metrics.json").read_text())
+    assert m["failed"].startswith(f"failed at t = {t_fail:g} s: leader L: entry 0: ")
+    assert expr in m["failed"] and m["partial"] is True and m["passed"] is False
+    z = np.load(out / "trajectory.npz")
+    assert len(z["t"]) == round(t_fail / 0.001)  # every step before the failure
+    assert (out / "recording.rrd").exists()
+
+
+def test_a_disturbance_failing_at_run_time_names_its_agents(variant) -> None:
+    p = variant({**SHORT, "disturbance": {"f2": {"expr": ["1/(t - 0.25)", "0"]},
+                                          "f3": {"expr": ["1/(t - 0.25)", "0"]}}})  # fmt: skip
+    res = Runner(load(p)).run()[0]
+    assert res.failed is not None and res.failed.startswith(
+        "failed at t = 0.25 s: the disturbance of f2, f3: entry 0: "
+    )
+    assert len(res.t) == 250
 
 
 def test_packaged_scenario_by_name_from_any_directory(tmp_path: Path) -> None:

@@ -24,7 +24,7 @@ import mujoco
 import numba
 import numpy as np
 
-from mjsync.expr import VectorExpr
+from mjsync.expr import ExprError, VectorExpr
 from mjsync.loop.abi import HOOK, Compiled
 
 Stage = Literal["before_substep", "after_control", "after_step"]
@@ -102,9 +102,11 @@ class Disturbance(Hook):
         dadr: np.ndarray,
         dt: float,
         n_sub: int,
+        names: Sequence[str] = (),
     ) -> None:
         self.m = dadr.shape[1]
         self.dt, self.n_sub = dt, n_sub
+        self.names = list(names)  # the agents', for errors
         self.unique: list[VectorExpr] = []
         cols, seen = [], {}
         for e in exprs:
@@ -125,7 +127,19 @@ class Disturbance(Hook):
         t = np.arange(k0 * self.n_sub, k1 * self.n_sub) * self.dt
         if not self.unique:
             return np.zeros((len(t), 1))
-        return np.ascontiguousarray(np.concatenate([e.evaluate(t) for e in self.unique], axis=1))
+        return np.ascontiguousarray(np.concatenate(self._evaluate(t), axis=1))
+
+    def _evaluate(self, t: np.ndarray) -> list[np.ndarray]:
+        """Each distinct disturbance at times t; ExprError naming its agents if one is not
+        finite there."""
+        out = []
+        for u, e in enumerate(self.unique):
+            try:
+                out.append(e.evaluate(t))
+            except ExprError as err:
+                who = ", ".join(self.names[i] for i in np.flatnonzero(self.cols == u))
+                raise ExprError(f"the disturbance of {who or 'an agent'}: {err}") from None
+        return out
 
     def data(self, k0: int, k1: int) -> tuple[np.ndarray, np.ndarray]:
         return self.table(k0, k1), self.idata
@@ -137,7 +151,7 @@ class Disturbance(Hook):
         if not self.unique:
             return out
         t = np.arange(n) * self.n_sub * self.dt
-        table = np.concatenate([e.evaluate(t) for e in self.unique], axis=1)
+        table = np.concatenate(self._evaluate(t), axis=1)
         for u, agents in self.groups:
             if u >= 0:
                 out[:, agents] = table[:, None, u * self.m : (u + 1) * self.m]

@@ -152,7 +152,9 @@ class Context:
         rec["cost"] = json_safe(float(cost))  # type: ignore[arg-type]
         failed = [met.evaluate(c, values) for c in cfg.constraints]
         failed = [c for c in failed if not c.passed]
-        if result.divergence is not None:
+        if result.failed is not None:
+            rec["status"], rec["reason"] = "error", result.failed
+        elif result.divergence is not None:
             rec["status"], rec["reason"] = "diverged", str(result.divergence)
         elif result.aborted is not None:
             rec["status"], rec["reason"] = "infeasible", f"stopped early: {result.aborted}"
