@@ -19,6 +19,7 @@ from mjsync.paths import resolve_scenario
 from mjsync.scenario import Loaded, ScenarioError, load
 
 EXIT_OK, EXIT_FAIL, EXIT_BAD_INPUT, EXIT_RUN_FAILED = 0, 1, 2, 3
+LOOPBACK = ("127.0.0.1", "::1", "localhost")
 
 
 def _fmt(v: object) -> str:
@@ -107,9 +108,16 @@ def cmd_view(args: argparse.Namespace) -> int:
     rrd = Path(args.recording)
     if not rrd.is_file():
         raise ScenarioError(rrd, "", "no such recording file")
-    cmd = [sys.executable, "-m", "rerun", str(rrd)]
+    cmd = [sys.executable, "-m", "rerun", str(rrd), "--bind", args.bind]
     if args.web:
         cmd.insert(3, "--web-viewer")
+    if args.bind not in LOOPBACK:
+        print(
+            f"note: the viewer's servers listen on {args.bind} (gRPC 9876"
+            + (", web 9090" if args.web else "")
+            + "): anyone who can reach this machine there can read the recording",
+            file=sys.stderr,
+        )
     return subprocess.call(cmd)
 
 
@@ -251,6 +259,10 @@ def parser() -> argparse.ArgumentParser:
     w = sub.add_parser("view", help="open a recording in the Rerun viewer")
     w.add_argument("recording")
     w.add_argument("--web", action="store_true", help="serve the web viewer instead")
+    w.add_argument(
+        "--bind", default="127.0.0.1",
+        help="address the viewer's servers listen on (default 127.0.0.1: this machine only)",
+    )  # fmt: skip
     w.set_defaults(fn=cmd_view)
     s = sub.add_parser(
         "sweep",

@@ -57,10 +57,22 @@ def metric_names(plant: Plant, controller: str | None = None) -> tuple[str, ...]
     )
 
 
+MAX_FILE_BYTES = 4 * 2**20  # a scenario or sweep file
+MAX_SHOWN = 300  # characters of a key path or reason an error shows
+
+
+def cut(text: str, most: int = MAX_SHOWN) -> str:
+    """`text`, or its start and how much was left out when it is longer than `most`."""
+    if len(text) <= most:
+        return text
+    return f"{text[:most]}... ({len(text) - most} more characters)"
+
+
 class ScenarioError(Exception):
-    """Bad input: `str(err)` is one line `file: key.path: reason`."""
+    """Bad input: `str(err)` is one line `file: key.path: reason` (long values cut)."""
 
     def __init__(self, file: str | Path, path: str, reason: str) -> None:
+        path, reason = cut(path), cut(" ".join(str(reason).split("\n")))
         self.file, self.path, self.reason = str(file), path, reason
         where = f"{self.file}: {path}: " if path else f"{self.file}: "
         super().__init__(where + reason)
@@ -302,9 +314,14 @@ _StrictLoader.add_constructor(
 
 def read_yaml(path: Path) -> Any:
     try:
-        text = path.read_text(encoding="utf-8")
+        with path.open("rb") as f:  # at most one byte past the cap (a device may be endless)
+            data = f.read(MAX_FILE_BYTES + 1)
     except OSError as e:
         raise ScenarioError(path, "", f"cannot read file: {e.strerror or e}") from None
+    if len(data) > MAX_FILE_BYTES:
+        raise ScenarioError(path, "", f"larger than {MAX_FILE_BYTES // 2**20} MiB: not a scenario")
+    try:
+        text = data.decode("utf-8")
     except UnicodeDecodeError as e:
         raise ScenarioError(
             path, "", f"not UTF-8 text: byte 0x{e.object[e.start]:02x} at offset {e.start}"
@@ -383,7 +400,7 @@ def first_error(file: Path, err: ValidationError, prefix: str = "") -> ScenarioE
             and kind not in ("value_error",)
             and not isinstance(e["input"], dict | list)
         ):
-            reason += f" (got {e['input']!r})"
+            reason += f" (got {cut(repr(e['input']), 80)})"
     more = len(fitting if fitting else errors) - 1
     if more:
         reason += f" (and {more} more error{'s' if more > 1 else ''})"

@@ -216,3 +216,22 @@ def test_extends_errors(tmp_path: Path, text: str, reason: str) -> None:
     p.write_text(text)
     r = mjsync("validate", str(p))
     assert r.returncode == 2 and reason in r.stderr, r.stderr
+
+
+@pytest.mark.parametrize("web", [False, True])
+def test_view_listens_on_loopback_unless_told(tmp_path: Path, monkeypatch, capsys, web) -> None:
+    import mjsync.cli as cli
+
+    rrd = tmp_path / "r.rrd"
+    rrd.write_bytes(b"")
+    calls: list[list[str]] = []
+    monkeypatch.setattr(cli.subprocess, "call", lambda cmd: calls.append(cmd) or 0)
+    extra = ["--web"] if web else []
+    assert main(["view", str(rrd), *extra]) == 0
+    cmd = calls[-1]
+    assert cmd[cmd.index("--bind") + 1] == "127.0.0.1" and ("--web-viewer" in cmd) == web
+    assert capsys.readouterr().err == ""
+    assert main(["view", str(rrd), *extra, "--bind", "0.0.0.0"]) == 0
+    assert calls[-1][calls[-1].index("--bind") + 1] == "0.0.0.0"
+    err = capsys.readouterr().err
+    assert err.startswith("note: the viewer's servers listen on 0.0.0.0") and err.count("\n") == 1

@@ -67,3 +67,44 @@ def test_no_mujoco_log_is_written(variant, tmp_path, monkeypatch) -> None:
     with pytest.raises(ScenarioError):
         load(variant({"agents": _agents(params={**ARM, "fd1": INF})}))
     assert not (tmp_path / "MUJOCO_LOG.TXT").exists()
+
+
+@pytest.mark.parametrize(
+    "overrides",
+    [
+        {"controller": {"gains": {"k": "x" * 1_000_000}}},
+        {"network": {"edges": [["f1", "y" * 1_000_000]]}},
+        {"time": {"z" * 100_000: 1}},
+    ],
+)
+def test_long_values_are_cut_in_the_error(variant, capsys, overrides) -> None:
+    p = variant(overrides)
+    assert main(["validate", str(p)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and len(err) < 800 and "more characters)" in err
+
+
+def test_an_endless_file_is_refused(capsys) -> None:
+    assert main(["validate", "/dev/zero"]) == 2
+    assert capsys.readouterr().err == "error: /dev/zero: larger than 4 MiB: not a scenario\n"
+
+
+def test_the_documented_default_windows_are_the_codes() -> None:
+    """docs/scenario.md states default_windows as formulas of T: the same as the code's."""
+    from pathlib import Path
+
+    from mjsync.scenario import default_windows
+
+    doc = " ".join((Path(__file__).parents[1] / "docs" / "scenario.md").read_text().split())
+    stated = {
+        "J": ("[min(2, T/5), T]", lambda T: (min(2, T / 5), T)),
+        "max_u_norm": ("[min(0.2, T/50), T]", lambda T: (min(0.2, T / 50), T)),
+        "final_tracking_error": ("[max(0, T - 1), T]", lambda T: (max(0, T - 1), T)),
+        "formation_error_pos": ("[max(0, T - 5), T]", lambda T: (max(0, T - 5), T)),
+        "hull_distance": ("[max(0, T - 10), T]", lambda T: (max(0, T - 10), T)),
+        "contacts": ("[0, T]", lambda T: (0, T)),
+    }
+    for name, (text, window) in stated.items():
+        assert text in doc, (name, text)
+        for T in (0.5, 10.0, 100.0):
+            assert default_windows(T)[name] == pytest.approx(window(T)), (name, T)
