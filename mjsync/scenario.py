@@ -91,7 +91,9 @@ MAX_STEPS = 100_000_000  # physics steps of one run (27.8 h at 1 ms): its tables
 class TimeSpec(Strict):
     duration: float = Field(gt=0, allow_inf_nan=False, description="s")
     dt: float = Field(0.001, gt=0, le=0.1, description="physics step, s")
-    control_every: int = Field(1, ge=1, description="physics steps per control step (ZOH)")
+    control_every: int = Field(
+        1, ge=1, le=1_000_000, description="physics steps per control step (ZOH)"
+    )
     integrator: Literal["Euler", "implicitfast", "implicit", "RK4"] = "Euler"
 
 
@@ -515,6 +517,12 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
         return ScenarioError(file, path, reason)
 
     steps = spec.time.duration / spec.time.dt
+    if spec.time.dt * spec.time.control_every > spec.time.duration:
+        raise fail(
+            "time.control_every",
+            f"a control period of {spec.time.dt * spec.time.control_every:g} s is longer than "
+            f"the run ({spec.time.duration:g} s)",
+        )
     if steps > MAX_STEPS:
         raise fail(
             "time.duration",
@@ -554,6 +562,8 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
             plant.spec(params[a.name])  # realizability (e.g. positive inertias)
         except ValueError as e:
             raise fail(f"{where}.params", str(e)) from None
+        except ArithmeticError:  # e.g. a square of 1e308
+            raise fail(f"{where}.params", "values out of range: no body has them") from None
         for key, val in (("q0", a.q0), ("qd0", a.qd0), ("offset", a.offset)):
             if val is not None and len(val) != m:
                 raise fail(f"{where}.{key}", f"needs {m} values ({', '.join(plant.coords)})")

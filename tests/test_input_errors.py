@@ -38,6 +38,12 @@ def _agents(**changes) -> list[dict]:
         ({"checks": [{"metric": "max_abs_u", "max": [500, NAN]}]}, "checks[0].max",
          "bound must be finite"),
         ({"seed": -1}, "seed", "greater than or equal to 0"),
+        ({"time": {"control_every": 10**60}}, "time.control_every", "less than or equal"),
+        ({"time": {"control_every": 20000}}, "time.control_every", "longer than the run"),
+        ({"agents": _agents(params={**ARM, "p2": 1e308})}, "agents[0].params",
+         "no finite positive masses"),
+        ({"comms": {"default": {"model": "constant", "tau": 0.0, "estimate": 10**400}}},
+         "comms.default.estimate", "too large for a float"),
     ],
 )  # fmt: skip
 def test_bad_values_are_input_errors(variant, overrides, path, reason) -> None:

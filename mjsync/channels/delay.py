@@ -56,9 +56,13 @@ def _time_value(v: Any) -> Any:
     if isinstance(v, bool):
         raise ValueError("must be a number or an expression in t")
     if isinstance(v, int | float):
-        if not math.isfinite(v):
+        try:
+            f = float(v)
+        except OverflowError:
+            raise ValueError("must be finite (too large for a float)") from None
+        if not math.isfinite(f):
             raise ValueError(f"must be finite, got {v}")
-        return float(v)
+        return f
     if isinstance(v, str):
         try:
             time_expr(v)

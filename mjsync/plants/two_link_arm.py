@@ -29,6 +29,7 @@ N m s / rad for damping, N m for torques).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -73,7 +74,12 @@ def inertials(p: ArmParams) -> Inertials:
             f"p1 > p3^2/(f p2) + p2 = {p.p1 - rest:.4g}"
         )
     lc1 = L1 / 2
-    return Inertials(m1=rest / 2 / lc1**2, lc1=lc1, I1=rest / 2, m2=m2, lc2=lc2, I2=i2)
+    out = Inertials(m1=rest / 2 / lc1**2, lc1=lc1, I1=rest / 2, m2=m2, lc2=lc2, I2=i2)
+    if not all(math.isfinite(v) and v > 0 for v in vars(out).values()):
+        raise ValueError(
+            f"p1={p.p1}, p2={p.p2}, p3={p.p3} give no finite positive masses and inertias"
+        )
+    return out
 
 
 def mass_matrix(q: np.ndarray, p: ArmParams) -> np.ndarray:
