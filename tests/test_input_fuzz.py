@@ -37,6 +37,25 @@ def _paths(node: Any, prefix: tuple = ()) -> list[tuple]:
     return out
 
 
+def _at(raw: Any, path: tuple) -> Any:
+    """The node at `path`."""
+    for key in path:
+        raw = raw[key]
+    return raw
+
+
+def _mutated(raw: dict, path: tuple, value: Any) -> dict:
+    """A copy of raw with the value at `path` replaced by `value` (DELETE: removed)."""
+    out = copy.deepcopy(raw)
+    parent = _at(out, path[:-1])
+    if value is DELETE:
+        del parent[path[-1]]
+    else:
+        parent[path[-1]] = copy.deepcopy(value)
+    return out
+
+
+DELETE = object()
 RAWS = {name: read_scenario(scenarios_dir() / f"{name}.yaml") for name in BASES}
 PATHS = {name: _paths(raw) for name, raw in RAWS.items()}
 
@@ -44,22 +63,18 @@ PATHS = {name: _paths(raw) for name, raw in RAWS.items()}
 @st.composite
 def mutated(draw) -> tuple[str, dict]:
     name = draw(st.sampled_from(BASES))
-    raw = copy.deepcopy(RAWS[name])
     path = draw(st.sampled_from(PATHS[name]))
-    parent = raw
-    for key in path[:-1]:
-        parent = parent[key]
     how = draw(st.sampled_from(["replace", "delete", "unknown key"]))
-    last = path[-1]
+    if how == "unknown key":
+        out = copy.deepcopy(RAWS[name])
+        parent = _at(out, path[:-1])
+        if isinstance(parent, dict):
+            parent[draw(st.sampled_from(["tau", "zz", "model", "k", "\u00e9"]))] = 1
+            return name, out
     if how == "delete":
-        del parent[last]
-    elif how == "unknown key" and isinstance(parent, dict):
-        parent[draw(st.sampled_from(["tau", "zz", "model", "k", "\u00e9"]))] = 1
-    else:
-        parent[last] = draw(
-            st.sampled_from(NASTY) | st.floats() | st.integers() | st.text(max_size=20)
-        )
-    return name, raw
+        return name, _mutated(RAWS[name], path, DELETE)
+    value = draw(st.sampled_from(NASTY) | st.floats() | st.integers() | st.text(max_size=20))
+    return name, _mutated(RAWS[name], path, value)
 
 
 @settings(max_examples=300, deadline=None, derandomize=True,
@@ -87,15 +102,8 @@ def test_every_value_of_a_scenario_turned_into_every_nasty_value(name: str) -> N
     or deleted, ~5,000 files a base; `pytest -m slow tests/test_input_fuzz.py`."""
     file = Path(f"{name}.yaml")
     for path in PATHS[name]:
-        for v in [*NASTY, "delete"]:
-            raw = copy.deepcopy(RAWS[name])
-            parent = raw
-            for key in path[:-1]:
-                parent = parent[key]
-            if v == "delete":
-                del parent[path[-1]]
-            else:
-                parent[path[-1]] = copy.deepcopy(v)
+        for v in [*NASTY, DELETE]:
+            raw = _mutated(RAWS[name], path, v)
             try:
                 resolve(parse(raw, file), file)
             except ScenarioError as e:
