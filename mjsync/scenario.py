@@ -11,7 +11,9 @@ The schema is documented in docs/scenario.md; `SCHEMA_VERSION` is bumped on brea
 
 from __future__ import annotations
 
+import difflib
 import math
+import types
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -373,6 +375,86 @@ def _untagged(loc: tuple[Any, ...]) -> tuple[Any, ...]:
     )  # fmt: skip
 
 
+def _model_classes(cls: type) -> dict[str, type]:
+    out: dict[str, type] = {}
+    for sub in cls.__subclasses__():
+        out.setdefault(sub.__name__, sub)
+        for name, c in _model_classes(sub).items():
+            out.setdefault(name, c)
+    return out
+
+
+def _members(tp: Any) -> list[Any]:
+    """The types a field's annotation may hold: unions and Annotated opened, lists and dicts
+    to their items."""
+    import typing
+
+    origin = typing.get_origin(tp)
+    if origin is typing.Annotated:
+        return _members(typing.get_args(tp)[0])
+    if origin in (typing.Union, types.UnionType):
+        return [m for a in typing.get_args(tp) for m in _members(a)]
+    return [tp]
+
+
+def _fields_at(model: type, loc: tuple[Any, ...], classes: dict[str, type]) -> list[str]:
+    """The keys a mapping at `loc` (a validation error's location) may hold, best effort;
+    `classes` the models by name (a union's branch in the location names its model)."""
+    import typing
+
+    current: list[Any] = [model]
+    for part in loc:
+        if _branch(part):  # a union member's label: what follows is inside that member
+            current = [classes[part]] if part in classes else current
+            continue
+        tagged = [
+            tp for tp in current
+            if isinstance(tp, type) and issubclass(tp, BaseModel)
+            and "model" in tp.model_fields and tp.model_fields["model"].default == part
+        ]  # fmt: skip
+        if tagged:  # a discriminated union's tag (a channel model's name)
+            current = tagged
+            continue
+        nxt: list[Any] = []
+        for tp in current:
+            origin = typing.get_origin(tp)
+            if isinstance(tp, type) and issubclass(tp, BaseModel):
+                f = tp.model_fields.get(part) if isinstance(part, str) else None
+                if f is None and isinstance(part, str):  # an alias
+                    f = next((v for v in tp.model_fields.values() if v.alias == part), None)
+                if f is not None:
+                    nxt += _members(f.annotation)
+                elif isinstance(part, str) and part in classes:  # a union's branch
+                    nxt.append(classes[part])
+            elif origin in (list, tuple) and isinstance(part, int):
+                nxt += [m for a in typing.get_args(tp)[:1] for m in _members(a)]
+            elif origin is dict and isinstance(part, str):
+                nxt += [m for a in typing.get_args(tp)[1:] for m in _members(a)]
+        current = nxt
+    names: list[str] = []
+    for tp in current:
+        if isinstance(tp, type) and issubclass(tp, BaseModel):
+            names += [f.alias or n for n, f in tp.model_fields.items()]
+    return names
+
+
+def _suggestion(title: str, loc: tuple[Any, ...]) -> str | None:
+    """The known key closest to a misspelled one at `loc`, if one is close."""
+    classes = _model_classes(BaseModel)
+    model = classes.get(title)
+    if model is None or not loc or not isinstance(loc[-1], str):
+        return None
+    known = _fields_at(model, loc[:-1], classes)
+    close = difflib.get_close_matches(loc[-1], known, n=1, cutoff=0.75)
+    return close[0] if close else None
+
+
+def _did_you_mean(title: str, loc: tuple[Any, ...]) -> str:
+    """' (did you mean 'x'?)' for a misspelled key, when a known key is close."""
+    hint = _suggestion(title, loc)
+    return f" (did you mean '{hint}'?)" if hint else ""
+
+
 def _keys(loc: tuple[Any, ...]) -> tuple[Any, ...]:
     return tuple(p for p in loc if not _branch(p))
 
@@ -384,6 +466,13 @@ def first_error(file: Path, err: ValidationError, prefix: str = "") -> ScenarioE
     fitting = [e for e in errors if e["type"] not in _TYPE_MISMATCH]
     # no member fits: the deepest error is the one inside the member the input was meant for
     e = fitting[0] if fitting else max(errors, key=lambda x: len(_keys(x["loc"])))
+    missing = {x["loc"] for x in fitting if x["type"] == "missing"}
+    for x in fitting:  # 'alhpa' unknown and 'alpha' missing: the misspelling is the news
+        if x["type"] == "extra_forbidden" and isinstance(x["loc"][-1], str):
+            hint = _suggestion(err.title, x["loc"])
+            if hint and (*x["loc"][:-1], hint) in missing:
+                e = x
+                break
     loc = _untagged(tuple(p for p in e["loc"] if not _branch(p)))
     if e["type"] in ("union_tag_invalid", "union_tag_not_found"):  # its key is at fault
         loc = (*loc, e["ctx"]["discriminator"].strip("'"))
@@ -392,7 +481,7 @@ def first_error(file: Path, err: ValidationError, prefix: str = "") -> ScenarioE
         path = prefix + ("." + path if path and not path.startswith("[") else path)
     kind = e["type"]
     if kind == "extra_forbidden":
-        reason = "unknown key"
+        reason = "unknown key" + _did_you_mean(err.title, e["loc"])
     elif kind in ("missing", "union_tag_not_found"):
         reason = "required key missing"
     else:

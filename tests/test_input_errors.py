@@ -114,3 +114,32 @@ def test_the_documented_default_windows_are_the_codes() -> None:
         assert text in doc, (name, text)
         for T in (0.5, 10.0, 100.0):
             assert default_windows(T)[name] == pytest.approx(window(T)), (name, T)
+
+
+@pytest.mark.parametrize(
+    ("overrides", "path", "suggestion"),
+    [
+        ({"time": {"duraton": 3}}, "time.duraton", "duration"),
+        ({"leader": []}, "leader", "leaders"),
+        ({"controller": {"gains": {"alpha11": 1}}}, "controller.gains.alpha11", "alpha1"),
+        ({"metrics": {"J": {"windw": [0, 1]}}}, "metrics.J.windw", "window"),
+        ({"agents": _agents(paramss={})}, "agents[0].paramss", "params"),
+        ({"agents": _agents(params={**ARM, "fdd1": 1.0})}, "agents[0].params.fdd1", "fd1"),
+        ({"comms": {"links": [{"from": "f1", "to": "f2",
+                               "channel": {"model": "jitter", "alhpa": 0.1, "beta": 0.0}}]}},
+         "comms.links[0].channel.alhpa", "alpha"),
+    ],
+)  # fmt: skip
+def test_a_misspelled_key_gets_a_suggestion(variant, overrides, path, suggestion) -> None:
+    with pytest.raises(ScenarioError) as err:
+        load(variant(overrides))
+    assert err.value.path == path, str(err.value)
+    assert err.value.reason.startswith(f"unknown key (did you mean '{suggestion}'?)"), str(
+        err.value
+    )
+
+
+def test_no_suggestion_when_nothing_is_close(variant) -> None:
+    with pytest.raises(ScenarioError) as err:
+        load(variant({"time": {"qqqq": 3}}))
+    assert err.value.reason == "unknown key"

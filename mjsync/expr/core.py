@@ -43,7 +43,7 @@ class ExprError(ValueError):
         if column is not None:
             msg = f"{msg} at column {column}"
         if text is not None:
-            msg = f'in "{_display(text)}": {msg}'
+            msg = f'in "{_shown(text)}": {msg}'
         if index is not None:
             msg = f"entry {index}: {msg}"
         super().__init__(msg)
@@ -65,6 +65,15 @@ _WHITESPACE = {ord(c): " " for c in "\t\n\r\f\v"}
 def _one_line(text: str) -> str:
     """`text` with whitespace characters as spaces (same length: columns are kept)."""
     return text.translate(_WHITESPACE)
+
+
+_SHOWN = 80  # characters of an expression quoted in an error (the reason follows it)
+
+
+def _shown(text: str) -> str:
+    """`text` for an error line, cut so that the reason after it stays in view."""
+    shown = _display(text)
+    return shown if len(shown) <= _SHOWN else f"{shown[: _SHOWN - 3]}..."
 
 
 def _display(text: str) -> str:
