@@ -10,6 +10,7 @@ import argparse
 import math
 import subprocess
 import sys
+import traceback
 from pathlib import Path
 from typing import Any
 
@@ -18,7 +19,7 @@ from mjsync.job import RunReport, run
 from mjsync.paths import resolve_scenario
 from mjsync.scenario import Loaded, ScenarioError, load
 
-EXIT_OK, EXIT_FAIL, EXIT_BAD_INPUT, EXIT_RUN_FAILED = 0, 1, 2, 3
+EXIT_OK, EXIT_FAIL, EXIT_BAD_INPUT, EXIT_RUN_FAILED, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
 LOOPBACK = ("127.0.0.1", "::1", "localhost")
 
 
@@ -50,6 +51,8 @@ def print_report(rep: RunReport) -> None:
         print(f"  DIVERGED: {r.divergence}" + (" (expected)" if rep.expects_divergence else ""))
     if r.failed is not None:
         print(f"  FAILED: {r.failed}")
+    if r.interrupted is not None:
+        print(f"  INTERRUPTED: {r.interrupted} (the outputs hold the run up to then)")
     for c in rep.checks:
         print(f"  {'PASS' if c.passed else 'FAIL'} {c.name} = {_fmt(c.value)} (bound {c.bound})")
     sim = r.steps * ts.dt
@@ -63,7 +66,11 @@ def cmd_run(args: argparse.Namespace) -> int:
     rep = run(loaded, out, record=not args.no_record)
     print_report(rep)
     print("  wrote " + ", ".join(str(f) for f in rep.files))
+    if rep.result.interrupted is not None:
+        return EXIT_INTERRUPTED
     if rep.failed:
+        why = rep.result.failed or rep.result.divergence
+        print(f"error: {loaded.file}: {why}", file=sys.stderr)
         return EXIT_RUN_FAILED
     return EXIT_OK if rep.passed else EXIT_FAIL
 
@@ -75,6 +82,8 @@ def cmd_check(args: argparse.Namespace) -> int:
         out = Path(args.out) / loaded.spec.name if args.out else None
         rep = run(loaded, out, record=False)
         print_report(rep)
+        if rep.result.interrupted is not None:
+            return EXIT_INTERRUPTED
         if not loaded.spec.checks:
             print(f"  note: {loaded.file} has no checks")
         if rep.failed:
@@ -239,6 +248,9 @@ def parser() -> argparse.ArgumentParser:
         prog="mjsync", description="MuJoCo benchmark for decentralized control (Klotz 2015)."
     )
     p.add_argument("--version", action="version", version=f"mjsync {__version__}")
+    p.add_argument(
+        "--debug", action="store_true", help="with an input error, also print its traceback"
+    )
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser(
         "run", help="run a scenario, write metrics.json, trajectory.npz, recording.rrd"
@@ -308,10 +320,12 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return int(args.fn(args))
     except ScenarioError as e:
+        if args.debug:
+            traceback.print_exc()
         print(f"error: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
-        return 130
+        return EXIT_INTERRUPTED
 
 
 if __name__ == "__main__":

@@ -25,7 +25,12 @@ import numpy as np
 
 
 class GraphError(ValueError):
-    """The network violates an assumption the controller needs."""
+    """The network violates an assumption the controller needs; `edge` the position of the
+    edge at fault in the list given to `Graph.build`, when one is."""
+
+    def __init__(self, reason: str, edge: int | None = None) -> None:
+        super().__init__(reason)
+        self.edge = edge
 
 
 def _csr(receivers: np.ndarray, n: int) -> np.ndarray:
@@ -65,13 +70,13 @@ class Graph:
         fi = {n: k for k, n in enumerate(fol)}
         li = {n: k for k, n in enumerate(lea)}
         w: dict[tuple[int, int], float] = {}  # (receiver, sender) -> a
-        for j, i, a in edges:
+        for k, (j, i, a) in enumerate(edges):
             if i == j:
-                raise GraphError(f"self-loop on follower '{i}'")
+                raise GraphError(f"self-loop on follower '{i}'", k)
             pairs = [(fi[i], fi[j])] if directed else [(fi[i], fi[j]), (fi[j], fi[i])]
             for key in pairs:
                 if key in w:
-                    raise GraphError(f"edge ({j}, {i}) listed twice")
+                    raise GraphError(f"edge ({j}, {i}) listed twice", k)
                 w[key] = float(a)
         keys = sorted(w)
         recv = np.array([r for r, _ in keys], dtype=np.int64)

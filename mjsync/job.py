@@ -52,7 +52,10 @@ class RunReport:
             else {"t": r.divergence.t, "agent": r.divergence.agent, "reason": r.divergence.reason},
             "aborted": r.aborted,
             "failed": r.failed,
-            "partial": r.divergence is not None or r.aborted is not None or r.failed is not None,
+            "interrupted": r.interrupted,
+            "partial": any(
+                x is not None for x in (r.divergence, r.aborted, r.failed, r.interrupted)
+            ),
             "wall_time_s": self.wall_time_s,
             "loop_time_s": r.loop_time_s,
             "steps": r.steps,

@@ -87,6 +87,7 @@ class Result:
     tau: np.ndarray | None = None  # (T, n_links) each link's delay (None: every link ideal)
     tau_hat: np.ndarray | None = None  # (T, n_links) its receiver's estimate
     failed: str | None = None  # a run-time failure (an expression not finite): when and why
+    interrupted: str | None = None  # Ctrl-C: when ("interrupted at t = ... s")
 
     @property
     def error(self) -> np.ndarray:
@@ -512,48 +513,54 @@ class Runner:
         with _compiled_calls():  # load (or compile, once) the kernel: not the loop's time
             chunk_of(0, 0, self.leader_rows(np.zeros(0)))
         t0 = time.perf_counter()
-        with _compiled_calls() as calls:
-            while k < n and len(self._sim.lane_id):
-                k1 = min(n, k + chunk)
-                try:
-                    lead, hooks = prepared(k, k1)
-                except ExprError as e:  # a run-time failure: run up to its step, then stop
-                    k1 = first_failing(k, k1)
-                    failed = f"failed at t = {k1 * self.dt_control:g} s: {e}"
-                    if k1 == k:
+        interrupted: str | None = None
+        try:
+            with _compiled_calls() as calls:
+                while k < n and len(self._sim.lane_id):
+                    k1 = min(n, k + chunk)
+                    try:
+                        lead, hooks = prepared(k, k1)
+                    except ExprError as e:  # a run-time failure: run up to its step, then stop
+                        k1 = first_failing(k, k1)
+                        failed = f"failed at t = {k1 * self.dt_control:g} s: {e}"
+                        if k1 == k:
+                            break
+                        lead, hooks = prepared(k, k1)
+                    k_next = chunk_of(k, k1, lead, hooks)
+                    calls.check()
+                    self.fol_channels.used(k_next - k)
+                    self.pin_channels.used(k_next - k)
+                    QL[k:k_next], QDL[k:k_next] = (
+                        lead[: k_next - k, :, :m],
+                        lead[: k_next - k, :, m : 2 * m],
+                    )
+                    ids = self._sim.lane_id
+                    hit = stop[ids, 0] >= 0
+                    for lid in ids[hit]:
+                        ks, stage, h, code = (int(v) for v in stop[lid])
+                        hook = stages[stage][h]
+                        ctx = StopContext(
+                            self.datas[lid], U[ks, lid], ks * self.dt_control, self.dt_control,
+                            list(L.followers), list(L.plant.coords), self.qadr, self.dadr,
+                            L.spec.divergence.max_abs_state,
+                        )  # fmt: skip
+                        why = hook.reason(code, ctx)
+                        if hook.outcome == "diverged":
+                            divergence[lid] = why  # type: ignore[assignment]
+                        else:
+                            aborted[lid] = str(why)
+                        done[lid] = ks + 1
+                    if hit.any():
+                        self._keep(~hit)
+                    if failed is not None and k_next < k1:  # a lane stopped first: go on to it
+                        failed = None
+                    k = k_next
+                    if failed is not None:
                         break
-                    lead, hooks = prepared(k, k1)
-                k_next = chunk_of(k, k1, lead, hooks)
-                calls.check()
-                self.fol_channels.used(k_next - k)
-                self.pin_channels.used(k_next - k)
-                QL[k:k_next], QDL[k:k_next] = (
-                    lead[: k_next - k, :, :m],
-                    lead[: k_next - k, :, m : 2 * m],
-                )
-                ids = self._sim.lane_id
-                hit = stop[ids, 0] >= 0
-                for lid in ids[hit]:
-                    ks, stage, h, code = (int(v) for v in stop[lid])
-                    hook = stages[stage][h]
-                    ctx = StopContext(
-                        self.datas[lid], U[ks, lid], ks * self.dt_control, self.dt_control,
-                        list(L.followers), list(L.plant.coords), self.qadr, self.dadr,
-                        L.spec.divergence.max_abs_state,
-                    )  # fmt: skip
-                    why = hook.reason(code, ctx)
-                    if hook.outcome == "diverged":
-                        divergence[lid] = why  # type: ignore[assignment]
-                    else:
-                        aborted[lid] = str(why)
-                    done[lid] = ks + 1
-                if hit.any():
-                    self._keep(~hit)
-                if failed is not None and k_next < k1:  # a lane stopped first: go on to it
-                    failed = None
-                k = k_next
-                if failed is not None:
-                    break
+        except KeyboardInterrupt:  # steps before k are complete: keep them
+            interrupted = f"interrupted at t = {k * self.dt_control:g} s"
+            done = np.minimum(done, k)
+            np.minimum(steps, k * L.spec.time.control_every, out=steps)
         failures: list[str | None] = [None] * B
         if failed is not None:
             for lid in self._sim.lane_id:  # the lanes still running stop where it failed
@@ -586,6 +593,7 @@ class Runner:
                 divergence=divergence[b],
                 aborted=aborted[b],
                 failed=failures[b],
+                interrupted=interrupted,
                 loop_time_s=loop_time,
                 steps=int(steps[b]),
                 reference=None if reference is None else reference[: done[b]],

@@ -11,7 +11,6 @@ The schema is documented in docs/scenario.md; `SCHEMA_VERSION` is bumped on brea
 
 from __future__ import annotations
 
-import difflib
 import math
 import types
 from dataclasses import dataclass
@@ -30,6 +29,9 @@ from mjsync.expr.affine import affine
 from mjsync.expr.integrate import from_acceleration
 from mjsync.graph import Graph, GraphError, generate
 from mjsync.leaders import ExprTrajectory
+from mjsync.lines import line_of, merged_lines
+from mjsync.names import closest, did_you_mean, unknown
+from mjsync.paths import scenarios_dir
 from mjsync.plants import PLANTS, Plant
 from mjsync.plants.base import PlantParams
 from mjsync.rng import stream
@@ -71,13 +73,32 @@ def cut(text: str, most: int = MAX_SHOWN) -> str:
 
 
 class ScenarioError(Exception):
-    """Bad input: `str(err)` is one line `file: key.path: reason` (long values cut)."""
+    """Bad input: `str(err)` is one line `file:line: key.path: reason` (the line where the key,
+    or its nearest written ancestor, is; long values cut)."""
 
-    def __init__(self, file: str | Path, path: str, reason: str) -> None:
+    def __init__(self, file: str | Path, path: str, reason: str, line: int | None = None) -> None:
+        self._given = (path, reason)
         path, reason = cut(path), cut(" ".join(str(reason).split("\n")))
-        self.file, self.path, self.reason = str(file), path, reason
-        where = f"{self.file}: {path}: " if path else f"{self.file}: "
-        super().__init__(where + reason)
+        self.file, self.path, self.reason, self.line = str(file), path, reason, line
+        where = f"{self.file}:{line}" if line is not None else self.file
+        super().__init__(f"{where}: {path}: {reason}" if path else f"{where}: {reason}")
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (ScenarioError, (self.file, *self._given, self.line))
+
+
+def locate(err: ScenarioError, follow_extends: bool = True) -> ScenarioError:
+    """`err` with the file and line where its key path is written (as is if it has a line, or
+    the key is not written anywhere)."""
+    if err.line is not None or not err.path:
+        return err
+    lines = merged_lines(
+        Path(err.file), read_text, _StrictLoader, REPLACED_WHOLE, follow_extends=follow_extends
+    )
+    found = line_of(err.path, lines)
+    if found is None:
+        return err
+    return ScenarioError(found[0], *err._given, found[1])
 
 
 class Strict(BaseModel):
@@ -107,7 +128,7 @@ class PlantSpec(Strict):
     @classmethod
     def _known(cls, v: str) -> str:
         if v not in PLANTS:
-            raise ValueError(f"unknown plant kind '{v}' (known: {', '.join(sorted(PLANTS))})")
+            raise ValueError(unknown("plant kind", v, sorted(PLANTS)))
         return v
 
 
@@ -304,9 +325,7 @@ def _mapping_no_duplicates(loader: yaml.SafeLoader, node: yaml.MappingNode) -> d
         key = loader.construct_object(key_node)
         if key in seen:
             m = key_node.start_mark
-            raise yaml.constructor.ConstructorError(
-                None, None, f"duplicate key '{key}' (line {m.line + 1}, column {m.column + 1})", m
-            )
+            raise yaml.constructor.ConstructorError(None, None, f"duplicate key '{key}'", m)
         seen[key] = True
     return loader.construct_mapping(node)
 
@@ -316,28 +335,46 @@ _StrictLoader.add_constructor(
 )
 
 
-def read_yaml(path: Path) -> Any:
+def _packaged_names() -> list[str]:
+    """The names of the packaged scenarios and sweeps (`mjsync run NAME`)."""
+    root = scenarios_dir()
+    return sorted(p.stem for d in (root, root / "sweeps") for p in d.glob("*.yaml"))
+
+
+def read_text(path: Path) -> str:
+    """A scenario or sweep file's text: refused when unreadable, huge or not UTF-8."""
     try:
         with path.open("rb") as f:  # at most one byte past the cap (a device may be endless)
             data = f.read(MAX_FILE_BYTES + 1)
     except OSError as e:
-        raise ScenarioError(path, "", f"cannot read file: {e.strerror or e}") from None
+        reason = f"cannot read file: {e.strerror or e}"
+        if isinstance(e, FileNotFoundError) and len(path.parts) == 1:
+            hint = did_you_mean(path.name.removesuffix(".yaml"), _packaged_names()).rstrip()
+            reason += (
+                f" (nor a packaged scenario or sweep of that name{'; ' if hint else ''}{hint})"
+            )
+        raise ScenarioError(path, "", reason) from None
     if len(data) > MAX_FILE_BYTES:
         raise ScenarioError(path, "", f"larger than {MAX_FILE_BYTES // 2**20} MiB: not a scenario")
     try:
-        text = data.decode("utf-8")
+        return data.decode("utf-8")
     except UnicodeDecodeError as e:
+        line = data.count(b"\n", 0, e.start) + 1
         raise ScenarioError(
-            path, "", f"not UTF-8 text: byte 0x{e.object[e.start]:02x} at offset {e.start}"
+            path, "", f"not UTF-8 text: byte 0x{e.object[e.start]:02x} at offset {e.start}", line
         ) from None
+
+
+def read_yaml(path: Path) -> Any:
+    text = read_text(path)
     try:
         return yaml.load(text, Loader=_StrictLoader)
     except yaml.YAMLError as e:
         mark = getattr(e, "problem_mark", None)
-        where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark else ""
         problem = getattr(e, "problem", None) or str(e)
+        where = f" (column {mark.column + 1})" if mark else ""
         raise ScenarioError(
-            path, "", f"invalid YAML: {where}{problem}".replace("\n", " ")
+            path, "", f"invalid YAML{where}: {problem}", mark.line + 1 if mark else None
         ) from None
 
 
@@ -444,9 +481,7 @@ def _suggestion(title: str, loc: tuple[Any, ...]) -> str | None:
     model = classes.get(title)
     if model is None or not loc or not isinstance(loc[-1], str):
         return None
-    known = _fields_at(model, loc[:-1], classes)
-    close = difflib.get_close_matches(loc[-1], known, n=1, cutoff=0.75)
-    return close[0] if close else None
+    return closest(loc[-1], _fields_at(model, loc[:-1], classes))
 
 
 def _did_you_mean(title: str, loc: tuple[Any, ...]) -> str:
@@ -467,11 +502,12 @@ def first_error(file: Path, err: ValidationError, prefix: str = "") -> ScenarioE
     # no member fits: the deepest error is the one inside the member the input was meant for
     e = fitting[0] if fitting else max(errors, key=lambda x: len(_keys(x["loc"])))
     missing = {x["loc"] for x in fitting if x["type"] == "missing"}
-    for x in fitting:  # 'alhpa' unknown and 'alpha' missing: the misspelling is the news
+    same_fault = 0  # 'alhpa' unknown and 'alpha' missing: one misspelling, reported as such
+    for x in fitting:
         if x["type"] == "extra_forbidden" and isinstance(x["loc"][-1], str):
             hint = _suggestion(err.title, x["loc"])
             if hint and (*x["loc"][:-1], hint) in missing:
-                e = x
+                e, same_fault = x, 1
                 break
     loc = _untagged(tuple(p for p in e["loc"] if not _branch(p)))
     if e["type"] in ("union_tag_invalid", "union_tag_not_found"):  # its key is at fault
@@ -484,15 +520,18 @@ def first_error(file: Path, err: ValidationError, prefix: str = "") -> ScenarioE
         reason = "unknown key" + _did_you_mean(err.title, e["loc"])
     elif kind in ("missing", "union_tag_not_found"):
         reason = "required key missing"
+    elif kind == "union_tag_invalid":
+        tags = [t.strip(" '") for t in e["ctx"]["expected_tags"].split(",")]
+        reason = unknown(loc[-1], e["ctx"]["tag"], tags)
     else:
-        reason = e["msg"]
+        reason = e["msg"].removeprefix("Value error, ")
         if (
             "input" in e
             and kind not in ("value_error",)
             and not isinstance(e["input"], dict | list)
         ):
             reason += f" (got {cut(repr(e['input']), 80)})"
-    more = len(fitting if fitting else errors) - 1
+    more = len(fitting if fitting else errors) - 1 - same_fault
     if more:
         reason += f" (and {more} more error{'s' if more > 1 else ''})"
     return ScenarioError(file, path, reason)
@@ -639,7 +678,6 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
     for k, n in enumerate(lnames):
         if n in lnames[:k] or n in known:
             raise fail(f"leaders[{k}].name", f"duplicate name '{n}'")
-    fol_list = _names(names)
 
     params, q0, qd0 = {}, {}, {}
     for a, where in agents:
@@ -688,37 +726,40 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
     edges = []
     if net.generator is not None:
         edges = _generated_edges(spec, names, file)
+    n_generated = len(edges)
     for k, e in enumerate(net.edges):
         for end in e[:2]:
             if end not in known:
-                raise fail(
-                    f"network.edges[{k}]", f"unknown follower '{end}' (followers: {fol_list})"
-                )
+                raise fail(f"network.edges[{k}]", unknown("follower", end, names, "followers"))
         w = e[2] if len(e) == 3 else net.weights.a
         if not (0 < w < math.inf):
             raise fail(f"network.edges[{k}]", f"weight must be finite and > 0, got {w}")
         edges.append((e[0], e[1], float(w)))
     for i, row in net.pins.items():
         if i not in known:
-            raise fail(f"network.pins.{i}", f"unknown follower '{i}' (followers: {fol_list})")
+            raise fail(f"network.pins.{i}", unknown("follower", i, names, "followers"))
         for ldr, w in row.items():
             if ldr not in lnames:
                 raise fail(
                     f"network.pins.{i}.{ldr}",
-                    f"unknown leader '{ldr}' (leaders: {', '.join(lnames)})",
+                    unknown("leader", ldr, lnames, "leaders"),
                 )
             if not (0 < w < math.inf):
                 raise fail(f"network.pins.{i}.{ldr}", f"pin weight must be finite and > 0, got {w}")
     try:
         graph = Graph.build(names, lnames, edges, net.pins, directed=net.directed)
     except GraphError as e:
-        raise fail("network", str(e)) from None
+        where = "network"
+        if e.edge is not None:  # the generated edges come first
+            k = e.edge - n_generated
+            where = f"network.edges[{k}]" if k >= 0 else "network.generator"
+        raise fail(where, str(e)) from None
 
     disturbances: dict[str, VectorExpr] = {}
     body: dict[str, BodyForce] = {}
     for i, d in spec.disturbance.items():
         if i != ALL and i not in known:
-            raise fail(f"disturbance.{i}", f"unknown follower '{i}' (followers: {fol_list})")
+            raise fail(f"disturbance.{i}", unknown("follower", i, names, "followers"))
         if d.frame == "generalized":
             disturbances[i] = _vector(file, f"disturbance.{i}.expr", d.expr, m)
         else:
@@ -735,14 +776,12 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
     if ctl.type not in CONTROLLERS:
         raise fail(
             "controller.type",
-            f"unknown controller '{ctl.type}' (known: {', '.join(sorted(CONTROLLERS))})",
+            unknown("controller", ctl.type, sorted(CONTROLLERS)),
         )
     cls = CONTROLLERS[ctl.type]
     for i in ctl.per_agent:
         if i not in known:
-            raise fail(
-                f"controller.per_agent.{i}", f"unknown follower '{i}' (followers: {fol_list})"
-            )
+            raise fail(f"controller.per_agent.{i}", unknown("follower", i, names, "followers"))
     gains = {}
     for i in names:
         raw = {**ctl.gains, **ctl.per_agent.get(i, {})}
@@ -784,7 +823,7 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
         if name not in known_metrics:
             raise fail(
                 f"metrics.{name}",
-                f"unknown metric '{name}' (known for {plant.kind}: {', '.join(known_metrics)})",
+                unknown("metric", name, known_metrics, f"known for {plant.kind}"),
             )
         w = ws.window
         if w is not None:
@@ -797,7 +836,7 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
         if c.metric not in known_metrics:
             raise fail(
                 f"checks[{k}].metric",
-                f"unknown metric '{c.metric}' (known for {plant.kind}: {', '.join(known_metrics)})",
+                unknown("metric", c.metric, known_metrics, f"known for {plant.kind}"),
             )
         if c.max is None and c.min is None:
             raise fail(f"checks[{k}]", "a check needs a bound: max, min or both")
@@ -820,10 +859,6 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
 
 
 ALL = "*"  # disturbance key: every follower without an entry of its own
-
-
-def _names(names: list[str], limit: int = 8) -> str:
-    return ", ".join(names[:limit]) + (f", ... ({len(names)} in all)" if len(names) > limit else "")
 
 
 def _agents(
@@ -1004,9 +1039,12 @@ def read_scenario(file: Path, _chain: tuple[Path, ...] = ()) -> Any:
 def load(path: str | Path, seed: int | None = None) -> Loaded:
     """Read, validate and resolve a scenario file; `seed` overrides the file's seed."""
     file = Path(path)
-    spec = parse(read_scenario(file), file)
-    if seed is not None:
-        if seed < 0:
-            raise ScenarioError(file, "seed", f"--seed must be >= 0, got {seed}")
-        spec = spec.model_copy(update={"seed": int(seed)})
-    return resolve(spec, file)
+    if seed is not None and seed < 0:  # not the file's: no line
+        raise ScenarioError(file, "seed", f"--seed must be >= 0, got {seed}")
+    try:
+        spec = parse(read_scenario(file), file)
+        if seed is not None:
+            spec = spec.model_copy(update={"seed": int(seed)})
+        return resolve(spec, file)
+    except ScenarioError as err:
+        raise locate(err) from None

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import os
+import re
 from pathlib import Path
 from typing import Any
 
@@ -49,3 +50,10 @@ def variant(tmp_path: Path):
         return p
 
     return make
+
+
+def error_line(text: str, file: Path | str, path: str, prefix: str = "") -> bool:
+    """`text` is one line `prefix file:N: path: ...`, N a line of `file`."""
+    m = re.match(rf"{re.escape(prefix)}{re.escape(str(file))}:(\d+): {re.escape(path)}: ", text)
+    n_lines = len(Path(file).read_text().splitlines())
+    return "\n" not in text.rstrip("\n") and m is not None and 1 <= int(m[1]) <= n_lines

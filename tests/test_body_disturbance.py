@@ -12,7 +12,7 @@ import yaml
 from mjsync.plants.remus100 import BodyDisturbance6
 from mjsync.runner import Runner
 from mjsync.scenario import ScenarioError, load
-from tests.conftest import DEFAULT
+from tests.conftest import DEFAULT, error_line
 from tests.test_plant_remus100 import rot, t_inv
 
 AUV = Path(__file__).parent / "data" / "auv_rise.yaml"
@@ -91,5 +91,5 @@ def test_bad_body_disturbance(tmp_path, base, over, path, reason) -> None:
     with pytest.raises(ScenarioError) as err:
         load(p)
     line = str(err.value)
-    assert "\n" not in line and line.startswith(f"{p}: {path}: "), line
+    assert error_line(line, p, path), line
     assert reason in line, line

@@ -13,7 +13,7 @@ import pytest
 from mjsync.cli import main
 from mjsync.runner import Runner
 from mjsync.scenario import load
-from tests.conftest import SHORT, SHORT_METRICS
+from tests.conftest import SHORT, SHORT_METRICS, error_line
 
 
 def mjsync(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
@@ -87,7 +87,7 @@ def test_bad_input_names_file_key_and_reason(variant, overrides, path, reason) -
     assert r.returncode == 2
     line = r.stderr.strip()
     assert "\n" not in line and "Traceback" not in line
-    assert line.startswith(f"error: {p}: {path}: "), line
+    assert error_line(line, p, path, "error: "), line
     assert reason in line, line
 
 
@@ -235,3 +235,26 @@ def test_view_listens_on_loopback_unless_told(tmp_path: Path, monkeypatch, capsy
     assert calls[-1][calls[-1].index("--bind") + 1] == "0.0.0.0"
     err = capsys.readouterr().err
     assert err.startswith("note: the viewer's servers listen on 0.0.0.0") and err.count("\n") == 1
+
+
+def test_ctrl_c_writes_the_run_so_far_and_exits_130(variant, tmp_path, monkeypatch) -> None:
+    import mjsync.runner as runner
+
+    calls = {"n": 0}
+    rows = runner.Runner.leader_rows
+
+    def interrupt_on_third(self, *a, **k):
+        calls["n"] += 1
+        if calls["n"] == 3:  # the warm-up, the first chunk, then Ctrl-C
+            raise KeyboardInterrupt
+        return rows(self, *a, **k)
+
+    monkeypatch.setattr(runner, "MAX_CHUNK", 500)
+    monkeypatch.setattr(runner.Runner, "leader_rows", interrupt_on_third)
+    p = variant(SHORT)
+    out = tmp_path / "out"
+    assert main(["run", str(p), "--out", str(out), "--no-record"]) == 130
+    m = json.loads((out / "metrics.json").read_text())
+    assert m["interrupted"] == "interrupted at t = 0.5 s" and m["partial"] is True
+    tr = np.load(out / "trajectory.npz")
+    assert len(tr["t"]) == 500 and np.isfinite(tr["q"]).all()

@@ -13,6 +13,7 @@ import yaml
 from mjsync import metrics as met
 from mjsync.runner import Runner
 from mjsync.scenario import ScenarioError, load
+from tests.conftest import error_line
 
 FIXTURE = Path(__file__).parent / "data" / "containment_arms.yaml"
 
@@ -90,4 +91,4 @@ def test_assumption_3_5(tmp_path, network: dict, reason: str) -> None:
     p = variant(tmp_path, network=network)
     with pytest.raises(ScenarioError) as err:
         load(p)
-    assert str(err.value).startswith(f"{p}: network: ") and reason in str(err.value)
+    assert error_line(str(err.value), p, "network") and reason in str(err.value)

@@ -12,7 +12,7 @@ import yaml
 
 from mjsync.paths import scenarios_dir
 from mjsync.scenario import ScenarioError, load
-from tests.conftest import DEFAULT, deep_update
+from tests.conftest import DEFAULT, deep_update, error_line
 
 SHIPS = scenarios_dir() / "ch2_formation_ships.yaml"
 SCALE = scenarios_dir() / "scale_formation_ships_32.yaml"
@@ -77,7 +77,7 @@ def test_bad_formation_input(tmp_path, base, over, edit, path, reason) -> None:
     with pytest.raises(ScenarioError) as err:
         load(p)
     line = str(err.value)
-    assert "\n" not in line and line.startswith(f"{p}: {path}: "), line
+    assert error_line(line, p, path), line
     assert reason in line, line
 
 

@@ -58,7 +58,10 @@ def test_not_utf8_is_one_line(tmp_path, capsys) -> None:
     p.write_bytes(DEFAULT.read_bytes().replace(b"Seed", b"S\xe9ed", 1))
     assert main(["validate", str(p)]) == 2
     err = capsys.readouterr().err
-    assert err == f"error: {p}: not UTF-8 text: byte 0xe9 at offset {err.split()[-1]}\n"
+    data = p.read_bytes()
+    at = data.index(b"\xe9")
+    line = data.count(b"\n", 0, at) + 1
+    assert err == f"error: {p}:{line}: not UTF-8 text: byte 0xe9 at offset {at}\n"
 
 
 def test_negative_seed_on_the_command_line(capsys) -> None:

@@ -10,7 +10,7 @@ import pytest
 import yaml
 
 from mjsync.scenario import ScenarioError, load
-from tests.conftest import DEFAULT
+from tests.conftest import DEFAULT, error_line
 
 
 def leader(tmp_path: Path, trajectory: dict) -> Path:
@@ -61,5 +61,5 @@ def test_bad_leader_input(tmp_path, trajectory, path, reason) -> None:
     with pytest.raises(ScenarioError) as err:
         load(p)
     line = str(err.value)
-    assert "\n" not in line and line.startswith(f"{p}: {path}: "), line
+    assert error_line(line, p, path), line
     assert reason in line, line

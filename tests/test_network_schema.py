@@ -73,7 +73,7 @@ def test_generated_edges_add_to_listed_ones(variant) -> None:
         ({"network": {"generator": {"kind": "erdos_renyi", "p": 0.01}, "pins": {"f1": {"L": 1}}}},
          "network", "not connected"),
         ({"network": {"generator": {"kind": "ring"}, "edges": [["f2", "f1"]],
-                      "pins": {"f1": {"L": 1}}}}, "network", "listed twice"),
+                      "pins": {"f1": {"L": 1}}}}, "network.edges[0]", "listed twice"),
         ({"comms": {"links": [{"from": "f1", "to": "f4", "channel": {"model": "ideal"}}]}},
          "comms.links[0]", "no link f1 -> f4"),
         ({"comms": {"links": [{"from": "L", "to": "f1", "channel": {"model": "ideal"}}] * 2}},

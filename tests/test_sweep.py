@@ -21,7 +21,7 @@ from mjsync.paths import scenarios_dir
 from mjsync.scenario import ScenarioError
 from mjsync.sweep import Sweep, load_sweep, run_sweep, sample_gains
 from mjsync.sweep.spec import grid_axis, grid_points
-from tests.conftest import SHORT
+from tests.conftest import SHORT, error_line
 
 GAINS = {
     "k": {"low": 20, "high": 50},
@@ -249,7 +249,7 @@ def test_bad_sweep_file_exit_2_one_line(sweep_file, capsys, over, path, reason) 
     assert main(["sweep", str(p)]) == 2
     line = capsys.readouterr().err.strip()
     assert "\n" not in line and "Traceback" not in line
-    assert line.startswith(f"error: {p}: {path}: "), line
+    assert error_line(line, p, path, "error: "), line
     assert reason in line, line
 
 

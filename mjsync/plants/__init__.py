@@ -8,6 +8,7 @@ one model from that file (see `mjsync.world`).
 
 from __future__ import annotations
 
+from mjsync.names import unknown
 from mjsync.plants.base import Plant
 from mjsync.plants.cybership2 import CyberShip2
 from mjsync.plants.point_mass import PointMass
@@ -23,9 +24,7 @@ def get_plant(kind: str) -> Plant:
     try:
         return PLANTS[kind]
     except KeyError:
-        raise KeyError(
-            f"unknown plant kind '{kind}' (known: {', '.join(sorted(PLANTS))})"
-        ) from None
+        raise KeyError(unknown("plant kind", kind, sorted(PLANTS))) from None
 
 
 __all__ = ["PLANTS", "Plant", "get_plant"]

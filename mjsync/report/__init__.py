@@ -21,6 +21,8 @@ import importlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from mjsync.names import unknown
+
 
 @dataclass(frozen=True)
 class Built:
@@ -80,9 +82,7 @@ def get_chapter(name: str) -> Chapter:
     try:
         return CHAPTERS[name]
     except KeyError:
-        raise UnknownChapter(
-            f"unknown chapter {name!r} (known: {', '.join(sorted(CHAPTERS))})"
-        ) from None
+        raise UnknownChapter(unknown("chapter", name, sorted(CHAPTERS))) from None
 
 
 def generate(name: str, out: Path, sweeps: Path) -> Built:

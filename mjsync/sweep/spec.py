@@ -39,6 +39,7 @@ import numpy as np
 from pydantic import Field, ValidationError
 
 from mjsync.controllers import CONTROLLERS
+from mjsync.names import did_you_mean, unknown
 from mjsync.paths import resolve_scenario, resolve_sweep
 from mjsync.plants.base import Plant
 from mjsync.rng import stream
@@ -50,6 +51,7 @@ from mjsync.scenario import (
     Strict,
     first_error,
     load,
+    locate,
     metric_names,
     read_yaml,
 )
@@ -216,7 +218,8 @@ def _check_gains(file: Path, spec: SweepSpec, base: Loaded) -> None:
             raise ScenarioError(
                 file,
                 where,
-                f"unknown gain of controller '{ctl.type}' (gains: {', '.join(known)})",
+                f"unknown gain of controller '{ctl.type}' ({did_you_mean(name, known)}gains: "
+                f"{', '.join(known)})",
             )
         ranged = [k for k in ("low", "high", "num") if getattr(g, k) is not None]
         if "scale" in g.model_fields_set:
@@ -264,9 +267,9 @@ def _check_metrics(file: Path, spec: SweepSpec, plant: Plant, controller: str) -
     """The cost and constraints name metrics a sample reports (a vehicle's too, except
     contacts: a sample is not replayed through collision detection)."""
     names = [n for n in metric_names(plant, controller) if n != "contacts"]
-    known, m = ", ".join(names), plant.m
+    m = plant.m
     if spec.cost not in names:
-        raise ScenarioError(file, "cost", f"unknown metric '{spec.cost}' (metrics: {known})")
+        raise ScenarioError(file, "cost", unknown("metric", spec.cost, names, "metrics"))
     if spec.cost in VECTOR_METRICS:
         raise ScenarioError(
             file, "cost", f"{spec.cost} is one number per coordinate; the cost must be a number"
@@ -274,7 +277,7 @@ def _check_metrics(file: Path, spec: SweepSpec, plant: Plant, controller: str) -
     for k, c in enumerate(spec.constraints):
         if c.metric not in names:
             raise ScenarioError(
-                file, f"constraints[{k}].metric", f"unknown metric '{c.metric}' (metrics: {known})"
+                file, f"constraints[{k}].metric", unknown("metric", c.metric, names, "metrics")
             )
         if c.max is None and c.min is None:
             raise ScenarioError(file, f"constraints[{k}]", "a constraint needs max, min or both")
@@ -303,6 +306,13 @@ def load_sweep(path: str | Path, budget: int | None = None) -> Sweep:
     and its base scenario. `budget` overrides the file's (samples 0 .. budget-1; a grid is
     capped at its size)."""
     file = resolve_sweep(path)
+    try:
+        return _load_sweep(file, budget)
+    except ScenarioError as err:  # the base's errors have their lines already
+        raise locate(err, follow_extends=False) from None
+
+
+def _load_sweep(file: Path, budget: int | None) -> Sweep:
     spec = parse_sweep(read_yaml(file), file)
     base_file = _resolve_base(file, spec.base)
     base = load(base_file)
