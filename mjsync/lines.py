@@ -22,7 +22,7 @@ _PART = re.compile(r"\.|\[")
 def _compose(text: str, loader: type[yaml.SafeLoader]) -> yaml.Node | None:
     try:
         return yaml.compose(text, Loader=loader)
-    except yaml.YAMLError:
+    except (yaml.YAMLError, RecursionError):
         return None
 
 

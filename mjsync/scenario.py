@@ -369,6 +369,8 @@ def read_yaml(path: Path) -> Any:
     text = read_text(path)
     try:
         return yaml.load(text, Loader=_StrictLoader)
+    except RecursionError:  # the parser recurses once per level of nesting
+        raise ScenarioError(path, "", "invalid YAML: nested too deeply") from None
     except yaml.YAMLError as e:
         mark = getattr(e, "problem_mark", None)
         problem = getattr(e, "problem", None) or str(e)

@@ -1,0 +1,5 @@
+# bad input: an infinite duration
+# exit: 2
+# error: {file}:5: time.duration: Input should be a finite number (got inf)
+extends: ../../scenarios/ch2_sync_rise.yaml
+time: {duration: .inf}
