@@ -688,9 +688,10 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
         except ValidationError as err:
             raise first_error(file, err, prefix=f"{where}.params") from None
         try:
-            plant.spec(params[a.name])  # realizability (e.g. positive inertias)
+            # realizability (e.g. positive inertias), and MuJoCo's own rules (mjMINVAL)
+            plant.spec(params[a.name]).compile()
         except ValueError as e:
-            raise fail(f"{where}.params", str(e)) from None
+            raise fail(f"{where}.params", str(e).removeprefix("Error: ").split("\n")[0]) from None
         except ArithmeticError:  # e.g. a square of 1e308
             raise fail(f"{where}.params", "values out of range: no body has them") from None
         for key, val in (("q0", a.q0), ("qd0", a.qd0), ("offset", a.offset)):

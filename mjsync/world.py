@@ -22,6 +22,7 @@ spacing beyond its first row, centred in x (the grid's centre may hold an agent)
 
 from __future__ import annotations
 
+import collections
 import functools
 import math
 import xml.etree.ElementTree as ET
@@ -227,11 +228,27 @@ def compose(plant: Plant, agents: list[tuple[str, PlantParams, np.ndarray]]) -> 
 
 
 # ------------------------------------------------------------------ the world
+WARNINGS: collections.deque[str] = collections.deque(maxlen=16)  # MuJoCo's latest warnings
+
+
+def _keep_warning(msg: str) -> None:
+    WARNINGS.append(msg)
+
+
+def quiet_mujoco() -> None:
+    """Route MuJoCo's warnings to WARNINGS instead of stdout and a MUJOCO_LOG.TXT in the
+    current directory (the loop reports what they mean: a divergence, with its time); a
+    handler the caller installed is kept."""
+    if mujoco.get_mju_user_warning() is None:
+        mujoco.set_mju_user_warning(_keep_warning)
+
+
 class World:
     """The composed model, its data, and where each agent lives in it; `qadr`, `dadr`, `act`
     are the agents' (N, m) qpos addresses, dof addresses and actuator ids, stacked."""
 
     def __init__(self, loaded: Loaded) -> None:
+        quiet_mujoco()
         spec_t = loaded.spec.time
         plant = self.plant = loaded.plant
         names = list(loaded.followers)

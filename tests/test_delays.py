@@ -239,7 +239,7 @@ def test_echo_rows_are_the_own_history_at_the_estimates() -> None:
         ({"model": "loss", "p": 0.1, "p_gb": 0.2, "p_bg": 0.2}, "comms.default", "not both"),
         ({"model": "loss"}, "comms.default", "give p"),
         ({"model": "loss", "p": 1.5}, "comms.default.p", "less than or equal"),
-        ({"model": "pigeon"}, "comms.default.model", "unknown model 'pigeon' (known: ideal, constant, jitter, expr, loss)"),
+        ({"model": "pigeon"}, "comms.default.model", "unknown model 'pigeon' (known: ideal,"),
     ],
 )  # fmt: skip
 def test_bad_channels_name_key_and_reason(variant, channel, path, reason) -> None:

@@ -165,6 +165,13 @@ def test_batches_of_lanes_give_the_numbers_of_single_runs(sweep_file, tmp_path: 
     assert _numbers(tmp_path / "b7") == one and _numbers(tmp_path / "b3") == one
 
 
+def test_worker_counts_do_not_change_a_record(sweep_file, tmp_path: Path) -> None:
+    sw = load_sweep(sweep_file(budget=6))
+    run(sw, tmp_path / "w1", workers=1)
+    run(sw, tmp_path / "w2", workers=2, batch=1)
+    assert _numbers(tmp_path / "w1") == _numbers(tmp_path / "w2")
+
+
 def test_batch_size_defaults() -> None:
     from mjsync.sweep.backends import MAX_BATCH, batch_size, chunks
 

@@ -180,10 +180,7 @@ class CyberShip2(Plant):
     def configure(self, agent: AgentElements, params: PlantParams) -> None:
         """The rigid body's mass and yaw inertia; M must be positive definite."""
         assert isinstance(params, ShipParams)
-        if np.linalg.eigvalsh(craft(params).M).min() <= 0:
-            raise ValueError(
-                "M = [[m11, 0, 0], [0, m22, m23], [0, m23, m33]] is not positive definite"
-            )
+        craft(params).check(rigid=(params.mass, params.Iz))
         hull = agent.body("hull")
         hull.mass = params.mass
         hull.inertia = [params.Iz / 10, params.Iz, params.Iz]  # only Iz acts (no roll, pitch)

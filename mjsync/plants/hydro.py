@@ -21,6 +21,7 @@ belong to each plant.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numba
@@ -41,6 +42,10 @@ class DampingTerm:
     coef: float
 
 
+MAX_CONDITION = 1e12  # largest ratio of the inertias of one craft (M's eigenvalues, body's)
+MATRIX_TEXT = {3: "[[m11, 0, 0], [0, m22, m23], [0, m23, m33]]", 6: "M_RB + M_A"}
+
+
 @dataclass(frozen=True)
 class Craft:
     """M (n, n), the damping terms, and which of (u, v, w, p, q, r) the n velocities are."""
@@ -52,6 +57,20 @@ class Craft:
     @property
     def n(self) -> int:
         return len(self.dofs)
+
+    def check(self, rigid: Iterable[float] = ()) -> None:
+        """ValueError unless M is positive definite and, with the rigid body's masses and
+        inertias `rigid` (whose inertia the hydrodynamics replace by M), spans at most
+        MAX_CONDITION: beyond that the acceleration solve keeps fewer than 4 of 16 digits."""
+        eig = np.linalg.eigvalsh(np.asarray(self.M, float))
+        if not np.all(np.isfinite(eig)) or eig.min() <= 0:
+            raise ValueError(f"M = {MATRIX_TEXT[self.n]} is not positive definite")
+        scales = np.abs(np.concatenate([eig, np.asarray(list(rigid), float)]))
+        if scales.max() > MAX_CONDITION * scales.min():
+            raise ValueError(
+                f"M and the rigid body's mass and inertia span {scales.min():.3g} to "
+                f"{scales.max():.3g}, more than a factor {MAX_CONDITION:.0e}: no step resolves them"
+            )
 
     def inertia_row(self) -> np.ndarray:
         """[M^-1 (n*n) | M (n*n)], row-major: what `planar_acceleration` reads."""

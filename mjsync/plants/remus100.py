@@ -389,13 +389,13 @@ class Remus100(Plant):
     def configure(self, agent: AgentElements, params: PlantParams) -> None:
         """The rigid body: mass at the centre of gravity, inertia about it; M positive definite."""
         assert isinstance(params, AuvParams)
-        if np.linalg.eigvalsh(craft(params).M).min() <= 0:
-            raise ValueError("M = M_RB + M_A is not positive definite")
+        craft(params).check()
         hull = agent.body("hull")
         mz2 = params.m * params.zg**2
         inertia = [params.Ixx - mz2, params.Iyy - mz2, params.Izz]
         if min(inertia) <= 0:
             raise ValueError("the inertia about the centre of gravity is not positive")
+        craft(params).check(rigid=(params.m, *inertia))
         a, b, c = inertia
         if a + b < c or b + c < a or a + c < b:
             raise ValueError(

@@ -9,6 +9,7 @@ then runs only the samples without a record.
 from __future__ import annotations
 
 import contextlib
+import os
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -18,7 +19,7 @@ from mjsync.outputs import write_json
 from mjsync.scenario import ScenarioError
 from mjsync.sweep import results as res
 from mjsync.sweep.backends import default_workers, start_backend
-from mjsync.sweep.evaluate import Context, EvalConfig
+from mjsync.sweep.evaluate import INHERITED, Context, EvalConfig
 from mjsync.sweep.progress import Progress
 from mjsync.sweep.report import best_of, best_yaml, summary
 from mjsync.sweep.spec import Sweep
@@ -81,12 +82,15 @@ def run_sweep(
         raise
     finally:
         if lock is not None:
+            INHERITED.clear()
             lock.close()
 
 
 def _lock(out: Path) -> IO[str] | None:
     """Hold `out/.lock` for the whole sweep: two sweeps writing one folder would interleave
-    their records (POSIX only; elsewhere this is a no-op)."""
+    their records (POSIX only; elsewhere this is a no-op). Workers forked from this process
+    close their copy of it, so that those left running a moment after a SIGKILL of the driver
+    do not keep it from a `--resume`."""
     try:
         import fcntl
     except ImportError:
@@ -97,6 +101,8 @@ def _lock(out: Path) -> IO[str] | None:
     except OSError:
         f.close()
         raise ScenarioError(out, "", "another mjsync sweep is running in this folder") from None
+    st = os.fstat(f.fileno())
+    INHERITED.add((f.fileno(), st.st_dev, st.st_ino))
     return f
 
 

@@ -22,6 +22,7 @@ samples are evaluated again one by one.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import os
 import signal
@@ -189,12 +190,21 @@ def context(config: EvalConfig) -> Context:
 _LOCAL: Context | None = None
 
 
+# the driver's sweep lock as (descriptor, device, inode): a forked worker closes its copy
+INHERITED: set[tuple[int, int, int]] = set()
+
+
 def init_worker(config: EvalConfig) -> None:
     """ProcessPoolExecutor initializer: load the base scenario once for this process. Ctrl-C is
     the driver's business (it flushes and stops the workers), and SIGTERM is a plain kill."""
     global _LOCAL
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    for fd, dev, ino in INHERITED:
+        with contextlib.suppress(OSError):
+            st = os.fstat(fd)
+            if (st.st_dev, st.st_ino) == (dev, ino):  # still the lock file, not a reused number
+                os.close(fd)
     _exit_with_parent()
     _LOCAL = context(config)
 
