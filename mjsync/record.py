@@ -55,6 +55,7 @@ import functools
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -287,6 +288,20 @@ class _Geoms:
         self.size: list[np.ndarray] = []
         self.rgba: list[np.ndarray] = []
         self.mesh: dict[int, tuple[np.ndarray, np.ndarray]] = {}  # index -> (vertices, faces)
+        self._models: dict[int, tuple[Any, ...]] = {}  # id(model) -> (model, its geom tables)
+
+    def _tables(self, model: mujoco.MjModel) -> tuple[np.ndarray, np.ndarray, np.ndarray, dict]:
+        """(geom types, RGBA, drawn mask, geoms by body) of `model`, computed once: `add` is
+        called once per agent on the same world model."""
+        if id(model) not in self._models:
+            rgba = _geom_rgba(model)
+            drawn = (np.asarray(model.geom_group) < 3) & (rgba[:, 3] > 0.0)
+            geoms_of: dict[int, list[int]] = {}
+            for gid, bid in enumerate(np.asarray(model.geom_bodyid).tolist()):
+                geoms_of.setdefault(bid, []).append(gid)
+            tables = (np.asarray(model.geom_type), rgba, drawn, geoms_of)
+            self._models[id(model)] = (model, *tables)  # the model kept: its id stays its own
+        return self._models[id(model)][1:]  # type: ignore[return-value]
 
     def add(
         self,
@@ -300,15 +315,8 @@ class _Geoms:
         """Gather the geoms of ``body_ids``; return the body entity paths ``root/<body>``.
 
         ``rgb``/``alpha`` override the geoms' own colour/opacity (ghosts)."""
-        gtype = np.asarray(model.geom_type)
-        rgba = _geom_rgba(model)
-        drawn = (np.asarray(model.geom_group) < 3) & (rgba[:, 3] > 0.0)
-        if rgb is not None:
-            rgba[:, :3] = np.asarray(rgb, dtype=np.float64) / 255.0
-        colors = _rgba_u8(rgba, alpha)
-        geoms_of: dict[int, list[int]] = {}
-        for gid, bid in enumerate(np.asarray(model.geom_bodyid).tolist()):
-            geoms_of.setdefault(bid, []).append(gid)
+        gtype, rgba, drawn, geoms_of = self._tables(model)
+        override = None if rgb is None else np.asarray(rgb, dtype=np.float64) / 255.0
         mesh = int(mujoco.mjtGeom.mjGEOM_MESH)
         bodies = []
         for bid in body_ids:
@@ -335,7 +343,10 @@ class _Geoms:
                 self.pos.append(model.geom_pos[gid])
                 self.quat.append(model.geom_quat[gid])
                 self.size.append(model.geom_size[gid])
-                self.rgba.append(colors[gid])
+                color = rgba[gid].copy()
+                if override is not None:
+                    color[:3] = override
+                self.rgba.append(_rgba_u8(color, alpha))
         return bodies
 
     def emit(self, static: _Batch) -> None:
