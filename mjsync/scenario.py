@@ -423,16 +423,15 @@ def _model_classes(cls: type) -> dict[str, type]:
     return out
 
 
-def _members(tp: Any) -> list[Any]:
-    """The types a field's annotation may hold: unions and Annotated opened, lists and dicts
-    to their items."""
+def members(tp: Any) -> list[Any]:
+    """The types a field's annotation may hold: unions and Annotated opened."""
     import typing
 
     origin = typing.get_origin(tp)
     if origin is typing.Annotated:
-        return _members(typing.get_args(tp)[0])
+        return members(typing.get_args(tp)[0])
     if origin in (typing.Union, types.UnionType):
-        return [m for a in typing.get_args(tp) for m in _members(a)]
+        return [m for a in typing.get_args(tp) for m in members(a)]
     return [tp]
 
 
@@ -462,13 +461,13 @@ def _fields_at(model: type, loc: tuple[Any, ...], classes: dict[str, type]) -> l
                 if f is None and isinstance(part, str):  # an alias
                     f = next((v for v in tp.model_fields.values() if v.alias == part), None)
                 if f is not None:
-                    nxt += _members(f.annotation)
+                    nxt += members(f.annotation)
                 elif isinstance(part, str) and part in classes:  # a union's branch
                     nxt.append(classes[part])
             elif origin in (list, tuple) and isinstance(part, int):
-                nxt += [m for a in typing.get_args(tp)[:1] for m in _members(a)]
+                nxt += [m for a in typing.get_args(tp)[:1] for m in members(a)]
             elif origin is dict and isinstance(part, str):
-                nxt += [m for a in typing.get_args(tp)[1:] for m in _members(a)]
+                nxt += [m for a in typing.get_args(tp)[1:] for m in members(a)]
         current = nxt
     names: list[str] = []
     for tp in current:

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import math
 import re
-import types
 import typing
 from pathlib import Path
 from typing import Any
@@ -14,21 +13,12 @@ from pydantic import BaseModel
 from pydantic_core import PydanticUndefined
 
 from mjsync.channels import ChannelSpec
-from mjsync.scenario import Scenario
+from mjsync.scenario import Scenario, members
 
 DOC = Path(__file__).resolve().parents[1] / "docs" / "scenario.md"
 BEFORE_SCHEMA = {"extends"}  # read and merged before the schema sees the file
 OPEN = ("agents[].params", "agents.params", "controller.gains", "controller.per_agent")
 _KEY = re.compile(r"`([^`]+)`")
-
-
-def _members(tp: Any) -> list[Any]:
-    origin = typing.get_origin(tp)
-    if origin is typing.Annotated:
-        return _members(typing.get_args(tp)[0])
-    if origin in (typing.Union, types.UnionType):
-        return [m for a in typing.get_args(tp) for m in _members(a)]
-    return [tp]
 
 
 def _model(tp: Any) -> bool:
@@ -43,7 +33,7 @@ def schema_keys(model: type[BaseModel] = Scenario, prefix: str = "") -> dict[str
         out[path] = f
         if path in OPEN:
             continue
-        for tp in _members(f.annotation):
+        for tp in members(f.annotation):
             origin, args = typing.get_origin(tp), typing.get_args(tp)
             if _model(tp) and not issubclass(tp, ChannelSpec):  # channels: their own table
                 out |= schema_keys(tp, path + ".")

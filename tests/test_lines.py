@@ -40,11 +40,16 @@ def test_a_missing_key_is_reported_where_its_mapping_is(tmp_path) -> None:
     assert err.line == _line_of(p, "time:")
 
 
-def test_a_variant_names_the_file_that_writes_the_key(tmp_path) -> None:
-    parent = tmp_path / "parent.yaml"
+def _family(tmp_path: Path, child_text: str) -> tuple[Path, Path]:
+    """(parent, child): the default scenario, and a variant of it with `child_text`."""
+    parent, child = tmp_path / "parent.yaml", tmp_path / "child.yaml"
     parent.write_text(DEFAULT.read_text())
-    child = tmp_path / "child.yaml"
-    child.write_text("extends: parent.yaml\n\ntime: {dt: 0.0}\n")
+    child.write_text("extends: parent.yaml\n" + child_text)
+    return parent, child
+
+
+def test_a_variant_names_the_file_that_writes_the_key(tmp_path) -> None:
+    parent, child = _family(tmp_path, "\ntime: {dt: 0.0}\n")
     err = _error(child)  # the child's key
     assert (err.file, err.path, err.line) == (str(child), "time.dt", 3)
     child.write_text("extends: parent.yaml\nseed: 3\n")
