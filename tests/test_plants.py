@@ -21,6 +21,7 @@ SCENARIOS = {
     "cybership2": scenarios_dir() / "ch2_formation_ships.yaml",
     "remus100": Path(__file__).parent / "data" / "auv_rise.yaml",  # until Chapter 3's scenario
     "point_mass": scenarios_dir() / "ch4_example_a.yaml",
+    "unit_coriolis": Path(__file__).parent / "data" / "unit_coriolis_pd.yaml",  # until Ch. 5's
 }
 
 

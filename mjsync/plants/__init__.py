@@ -14,9 +14,10 @@ from mjsync.plants.cybership2 import CyberShip2
 from mjsync.plants.point_mass import PointMass
 from mjsync.plants.remus100 import Remus100
 from mjsync.plants.two_link_arm import TwoLinkArm
+from mjsync.plants.unit_coriolis import UnitCoriolis
 
 PLANTS: dict[str, Plant] = {
-    p.kind: p for p in (TwoLinkArm(), CyberShip2(), Remus100(), PointMass())
+    p.kind: p for p in (TwoLinkArm(), CyberShip2(), Remus100(), PointMass(), UnitCoriolis())
 }
 
 
