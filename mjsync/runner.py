@@ -395,6 +395,22 @@ class Runner:
     def _hooks_of(self, stage: str) -> list[Hook]:
         return [h for h in self.hooks if h.stage == stage]
 
+    def localization_rows(self, t: np.ndarray) -> np.ndarray:
+        """(len(t), N, 2m): [Delta x_i | Delta x_i'] of every follower at times t, the errors of
+        their estimates of their own state; (0, N, 2m) when no follower has one."""
+        N, m, loc = self.N, self.m, self.loaded.localization
+        if not loc:
+            return np.zeros((0, N, 2 * m))
+        out = np.zeros((len(t), N, 2 * m))
+        for i, name in enumerate(self.loaded.followers):
+            if name in loc:
+                try:
+                    q, qd, _ = loc[name].sample(t)
+                except ExprError as e:
+                    raise ExprError(f"agent {name}'s localization error: {e}") from None
+                out[:, i, :m], out[:, i, m:] = q, qd
+        return out
+
     def leader_rows(self, t: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         """(len(t), n_leaders, 3m): [q_L | q_L' | q_L''] of every leader at times t (into
         `out`, C-contiguous, when given)."""
@@ -433,6 +449,9 @@ class Runner:
         k = round(t / self.dt_control)
         with _compiled_calls():
             K.sense(self._sim, self._net.X, self.m)
+            loc = self.localization_rows(np.array([t]))
+            if len(loc):
+                K.localize(self._net.X, loc[0], self.m)
             K.communicate_and_control(
                 t, 0, self.dt_control, self.m, self._net, self._law, self._chans(k, k + 1),
                 np.ascontiguousarray(row),
@@ -468,11 +487,12 @@ class Runner:
 
         compiled: list[Any] = []  # the kernel's compiled entry point, once typed
 
-        def prepared(k0: int, k1: int) -> tuple[np.ndarray, tuple]:
-            """The leaders' rows and the hooks' tables of steps k0..k1-1 (ExprError where an
-            expression is not finite)."""
-            lead = self.leader_rows(np.arange(k0, k1) * self.dt_control, lead_buf[: k1 - k0])
-            return lead, self._hooks(k0, k1)
+        def prepared(k0: int, k1: int) -> tuple[np.ndarray, tuple, np.ndarray]:
+            """The leaders' rows, the hooks' tables and the agents' localization errors of
+            steps k0..k1-1 (ExprError where an expression is not finite)."""
+            t = np.arange(k0, k1) * self.dt_control
+            lead = self.leader_rows(t, lead_buf[: k1 - k0])
+            return lead, self._hooks(k0, k1), self.localization_rows(t)
 
         def first_failing(k0: int, k1: int) -> int:
             """The first step of k0..k1-1 whose tables fail (they do for k0..k1-1)."""
@@ -486,14 +506,17 @@ class Runner:
                     hi = mid
             return lo
 
-        def chunk_of(k0: int, k1: int, lead: np.ndarray, hooks: tuple | None = None) -> int:
+        def chunk_of(
+            k0: int, k1: int, lead: np.ndarray, hooks: tuple | None = None, loc: Any = None
+        ) -> int:
             """Control steps k0..k1-1 in the kernel; the next k (earlier if a lane stopped).
             The first call types the arguments (numba's dispatcher: ~2 ms for these nested
             tuples); later calls go to the compiled function directly, their types being the
             same by construction (same tuples, arrays of the same kinds)."""
             hooks = self._hooks(k0, k1) if hooks is None else hooks
+            loc = self.localization_rows(np.zeros(0)) if loc is None else loc
             args = (k0, k1, timing, self._sim, self._net, self._law, self._chans(k0, k1),
-                    hooks, rec, lead)  # fmt: skip
+                    hooks, rec, lead, loc)  # fmt: skip
             if not compiled:
                 out = K.run_chunk(*args)
                 sig = tuple(K.run_chunk.typeof_pyval(a) for a in args)
@@ -519,14 +542,14 @@ class Runner:
                 while k < n and len(self._sim.lane_id):
                     k1 = min(n, k + chunk)
                     try:
-                        lead, hooks = prepared(k, k1)
+                        lead, hooks, loc = prepared(k, k1)
                     except ExprError as e:  # a run-time failure: run up to its step, then stop
                         k1 = first_failing(k, k1)
                         failed = f"failed at t = {k1 * self.dt_control:g} s: {e}"
                         if k1 == k:
                             break
-                        lead, hooks = prepared(k, k1)
-                    k_next = chunk_of(k, k1, lead, hooks)
+                        lead, hooks, loc = prepared(k, k1)
+                    k_next = chunk_of(k, k1, lead, hooks, loc)
                     calls.check()
                     self.fol_channels.used(k_next - k)
                     self.pin_channels.used(k_next - k)

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 import types
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
@@ -219,6 +219,14 @@ class DisturbanceSpec(Strict):
     )
 
 
+class LocalizationSpec(Strict):
+    error: list[Expr] = Field(
+        min_length=1,
+        description="Delta x_i(t): the agent believes, uses and broadcasts x_i + Delta x_i (and "
+        "x_i' + Delta x_i')",
+    )
+
+
 class LinkSpec(Strict):
     """The channel model of one directed link sender -> receiver (a follower or a leader)."""
 
@@ -270,6 +278,7 @@ class Scenario(Strict):
     leaders: list[LeaderSpec] = Field(min_length=1)
     network: NetworkSpec
     disturbance: dict[str, DisturbanceSpec] = Field(default_factory=dict)
+    localization: dict[str, LocalizationSpec] = Field(default_factory=dict)
     comms: CommsSpec = Field(default_factory=CommsSpec)
     controller: ControllerSpec
     metrics: dict[str, WindowSpec] = Field(
@@ -308,6 +317,8 @@ class Loaded:
     links: dict[tuple[str, str], ChannelSpec]  # (sender, receiver) -> its channel model
     gains: dict[str, Gains]
     windows: dict[str, tuple[float, float]]
+    # each follower's error of its estimate of its own coordinates, Delta x_i(t) (Chapter 5)
+    localization: dict[str, ExprTrajectory] = field(default_factory=dict)
 
     @property
     def followers(self) -> tuple[str, ...]:
@@ -773,6 +784,14 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
                 if i not in disturbances and i not in body:
                     table[i] = every  # type: ignore[assignment]
     links = _links(spec, graph, file)
+    localization: dict[str, ExprTrajectory] = {}
+    for i, loc in spec.localization.items():
+        if i != ALL and i not in known:
+            raise fail(f"localization.{i}", unknown("follower", i, names, "followers"))
+        localization[i] = ExprTrajectory(_vector(file, f"localization.{i}.error", loc.error, m))
+    if ALL in localization:
+        every = localization.pop(ALL)
+        localization = {i: localization.get(i, every) for i in names}
 
     ctl = spec.controller
     if ctl.type not in CONTROLLERS:
@@ -856,11 +875,11 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
         raise fail("time", "control period dt * control_every exceeds the duration")
     return Loaded(
         spec, file, plant, params, q0, qd0, leaders, disturbances, body, graph, offsets, links,
-        gains, windows,
+        gains, windows, localization,
     )  # fmt: skip
 
 
-ALL = "*"  # disturbance key: every follower without an entry of its own
+ALL = "*"  # disturbance, localization key: every follower without an entry of its own
 
 
 def _agents(

@@ -98,3 +98,31 @@ def test_the_loop_integrates_the_closed_loop_of_sec_5_6() -> None:
         xd = xd + h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
     err = np.abs(res.q - out).max()
     assert err < 2e-3
+
+
+def test_agents_act_on_their_own_estimates(tmp_path) -> None:
+    """Sec. 5.6's offsets before the fault: each agent believes it is at x_i + Delta x_i, drives
+    that belief to the leader, and so ends near x_L - Delta x_i; the true states are
+    recorded. An agent without an error (the key "*" for the others) tracks the leader."""
+    import yaml
+
+    from mjsync.runner import Runner
+    from mjsync.scenario import load
+
+    raw = yaml.safe_load((Path(__file__).parent / "data" / "unit_coriolis_pd.yaml").read_text())
+    raw["localization"] = {
+        "f1": {"error": [1, 1]},
+        "f2": {"error": [-1, -1]},
+        "f3": {"error": [0.5, "sin(t)"]},
+        "*": {"error": [0, 0]},
+    }
+    p = tmp_path / "loc.yaml"
+    p.write_text(yaml.safe_dump(raw))
+    loaded = load(p)
+    assert set(loaded.localization) == {"f1", "f2", "f3", "f4"}
+    res = Runner(loaded).run()[0]
+    t = res.t[-1]
+    delta = np.array([[1, 1], [-1, -1], [0.5, np.sin(t)], [0, 0]])
+    xl = np.array([np.sin(t), 0.5 * np.cos(t)])
+    np.testing.assert_allclose(res.q[-1], xl - delta, atol=0.06)
+    assert np.abs(res.q[-1] - xl).max() > 0.9  # the offsets are real: the true states are off

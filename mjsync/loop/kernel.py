@@ -2,12 +2,14 @@
 
 One control step (time t = k * dt_control):
     sense       X[b, i, :2m] = q_i, q_i' of every lane b (the plant's coordinate maps)
+    record      t, q, q' (true) of every lane; lane 0's qpos at the recording's frame times
+    localize    each agent's own estimate x_hat = x + its error (when the scenario has any):
+                from here on X holds what the agent believes, uses and broadcasts
     broadcast   the leaders' and followers' rows enter their senders' history (ring buffers)
     channels    every edge's message is read from its sender's history (channel kernels)
     publish     round 1: the law writes its published fields X[..., 2m:], which travel the same
                 channels
-    control     u (B, N, m) from own rows and inbox rows only
-    record      t, q, q', u of every lane; lane 0's qpos at the recording's frame times
+    control     u (B, N, m) from own rows and inbox rows only; u recorded
     hooks       after_control (may stop a lane), then per lane: ctrl = u, and per physics step:
                 before_substep hooks (generalized forces), mj_step; then after_step hooks
 
@@ -44,6 +46,17 @@ def sense(sim, X, m):
             for c in range(m):
                 X[b, i, c] = qpos[qadr[i, c]]
                 X[b, i, m + c] = qvel[dadr[i, c]]
+
+
+@numba.njit(cache=True, _nrt=False)
+def localize(X, err, m):
+    """X[b, i, :2m] += err[i] (N, 2m) for every lane: each agent's estimate of its own state
+    (the seed's x_hat_i = x_i + Delta x_i, x_hat_i' = x_i' + Delta x_i'), what it uses and
+    broadcasts."""
+    for b in range(X.shape[0]):
+        for i in range(X.shape[1]):
+            for c in range(2 * m):
+                X[b, i, c] += err[i, c]
 
 
 @numba.njit(cache=True, _nrt=False)
@@ -116,8 +129,9 @@ def _hooks(hs, kk, j, t, lane, qpos, qvel, qfrc, nbad, u):
 
 
 @numba.njit(cache=True, _nrt=False)
-def run_chunk(k0, k1, timing, sim, net, law, chans, hooks, rec, leaders):
-    """Control steps k0 .. k1-1 (leaders (k1 - k0, L, 3m): their broadcast at each step).
+def run_chunk(k0, k1, timing, sim, net, law, chans, hooks, rec, leaders, loc):
+    """Control steps k0 .. k1-1 (leaders (k1 - k0, L, 3m): their broadcast at each step; loc
+    (k1 - k0, N, 2m): the agents' errors of their own state estimates, or (0, N, 2m): none).
     Returns the next k: k1, or earlier when a lane stopped (rec's stop rows say which)."""
     dt, dt_c, n_sub = timing
     model, step_fn, nq, nv, nu = sim.model, sim.step, sim.nq, sim.nv, sim.nu
@@ -133,6 +147,14 @@ def run_chunk(k0, k1, timing, sim, net, law, chans, hooks, rec, leaders):
         kk = k - k0
         t = k * dt_c
         sense(sim, X, m)
+        for b in range(B):  # the true states, before any agent's estimate of its own
+            lid = lane_id[b]
+            for i in range(N):
+                for c in range(m):
+                    Q[k, lid, i, c] = X[b, i, c]
+                    QD[k, lid, i, c] = X[b, i, m + c]
+        if loc.shape[0] > 0:
+            localize(X, loc[kk], m)
         f = frame_idx[k]
         if f >= 0:
             for b in range(B):
@@ -147,8 +169,6 @@ def run_chunk(k0, k1, timing, sim, net, law, chans, hooks, rec, leaders):
             lid = lane_id[b]
             for i in range(N):
                 for c in range(m):
-                    Q[k, lid, i, c] = X[b, i, c]
-                    QD[k, lid, i, c] = X[b, i, m + c]
                     UR[k, lid, i, c] = U[b, i, c]
             qpos = f8_view(lanes[b, QPOS], nq)
             qvel = f8_view(lanes[b, QVEL], nv)
