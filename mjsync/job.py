@@ -70,7 +70,9 @@ def run(loaded: Loaded, out: Path | None, record: bool = True) -> RunReport:
     t0 = time.perf_counter()
     runner = Runner(loaded)
     result = runner.run(record_frames=record and out is not None)[0]
-    values = met.compute(result, loaded.windows, loaded.plant, runner.world, loaded.graph)
+    values = met.compute(
+        result, loaded.windows, loaded.plant, runner.world, loaded.graph, loaded.instances
+    )
     checks = [met.evaluate(c, values) for c in loaded.spec.checks]
     report = RunReport(loaded, result, values, checks, wall_time_s=0.0)
     if out is not None:

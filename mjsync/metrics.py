@@ -47,7 +47,7 @@ from mjsync import geometry
 from mjsync.graph import Graph
 from mjsync.plants.base import Plant
 from mjsync.runner import Result
-from mjsync.scenario import CheckSpec
+from mjsync.scenario import CheckSpec, MetricInstance
 from mjsync.world import World, set_contacts
 
 WINDOW_EPS = 1e-9
@@ -85,6 +85,16 @@ def diverged_at(result: Result, window: tuple[float, float]) -> float:
     """The time the run diverged (NaN if it did not): a check on it expects a divergence."""
     return math.nan if result.divergence is None else float(result.divergence.t)
 
+
+def error_norm_rms(result: Result, window: tuple[float, float]) -> float:
+    """sum_i rms over the window of ||e_i||: the seed's Chapter 5 cost J(t1, t2) (Sec. 5.6)."""
+    e = result.error[window_mask(result.t, window)]
+    if len(e) == 0:
+        return math.nan
+    return float(np.sqrt(np.mean(np.sum(e**2, axis=2), axis=0)).sum())
+
+
+ON_REQUEST = {"error_norm_rms": error_norm_rms}  # computed when `metrics:` names them
 
 METRICS = {
     "J": J,
@@ -198,9 +208,11 @@ def compute(
     plant: Plant | None = None,
     world: World | None = None,
     graph: Graph | None = None,
+    instances: Mapping[str, MetricInstance] | None = None,
 ) -> dict[str, object]:
     """Every metric of the run; a vehicle's (`plant` with positions and angles) too, and its
-    contacts when the `world` is given (else null); a containment law's with the `graph`."""
+    contacts when the `world` is given (else null); a containment law's with the `graph`;
+    then the named `instances`, each its metric over its followers and window."""
     out: dict[str, object] = {name: fn(result, windows[name]) for name, fn in METRICS.items()}
     if plant is not None and "hull_distance" in windows:
         coords = plant.position_coords or tuple(range(plant.m))
@@ -224,6 +236,10 @@ def compute(
         out["max_force_norm"] = max_force_norm(result, windows["max_force_norm"], pos)
         out["max_moment"] = max_moment(result, windows["max_moment"], ang)
         out["max_moment_norm"] = max_moment_norm(result, windows["max_moment_norm"], ang)
+    for name, inst in (instances or {}).items():
+        fn = METRICS.get(inst.base) or ON_REQUEST[inst.base]
+        of = result if inst.agents is None else result.of_agents(inst.agents)
+        out[name] = fn(of, windows[name])
     return out
 
 

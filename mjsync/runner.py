@@ -15,6 +15,7 @@ Physics advances by `dt`; the law runs every `control_every` physics steps and i
 from __future__ import annotations
 
 import copy
+import dataclasses
 import sys
 import time
 import warnings
@@ -88,6 +89,19 @@ class Result:
     tau_hat: np.ndarray | None = None  # (T, n_links) its receiver's estimate
     failed: str | None = None  # a run-time failure (an expression not finite): when and why
     interrupted: str | None = None  # Ctrl-C: when ("interrupted at t = ... s")
+
+    def of_agents(self, idx: Sequence[int]) -> Result:
+        """The same run restricted to the agents `idx` (their arrays; leaders, times kept)."""
+        ix = list(idx)
+
+        def pick(a: np.ndarray | None) -> np.ndarray | None:
+            return None if a is None else a[:, ix]
+
+        return dataclasses.replace(
+            self, agents=[self.agents[k] for k in ix], q=self.q[:, ix], qd=self.qd[:, ix],
+            u=self.u[:, ix], d=self.d[:, ix], offsets=self.offsets[ix],
+            reference=pick(self.reference), frames=None,
+        )  # fmt: skip
 
     @property
     def error(self) -> np.ndarray:

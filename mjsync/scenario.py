@@ -12,6 +12,7 @@ The schema is documented in docs/scenario.md; `SCHEMA_VERSION` is bumped on brea
 from __future__ import annotations
 
 import math
+import re
 import types
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -45,6 +46,10 @@ FORMATION_METRICS = (
     "max_force_norm", "max_moment", "max_moment_norm",
 )  # fmt: skip
 VECTOR_METRICS = ("max_abs_u",)  # one value per coordinate
+# computed only when `metrics:` names them (as themselves or as an instance's metric)
+ON_REQUEST_METRICS = ("error_norm_rms",)
+# metrics of which a scenario may declare named instances (own window, own followers)
+INSTANCE_METRICS = METRIC_NAMES + ON_REQUEST_METRICS
 
 
 CONTAINMENT_METRICS = ("hull_distance", "equilibrium_distance")  # of a containment law
@@ -248,6 +253,16 @@ class ControllerSpec(Strict):
 
 class WindowSpec(Strict):
     window: tuple[float, float] | None = None
+    metric: str | None = Field(None, description="the metric an instance computes (its key)")
+    agents: list[str] | None = Field(None, description="the followers it is over (all)")
+
+
+@dataclass(frozen=True)
+class MetricInstance:
+    """A named instance of a metric: `base` over the followers `agents` (indices; None: all)."""
+
+    base: str
+    agents: tuple[int, ...] | None
 
 
 class CheckSpec(Strict):
@@ -319,6 +334,7 @@ class Loaded:
     windows: dict[str, tuple[float, float]]
     # each follower's error of its estimate of its own coordinates, Delta x_i(t) (Chapter 5)
     localization: dict[str, ExprTrajectory] = field(default_factory=dict)
+    instances: dict[str, MetricInstance] = field(default_factory=dict)  # by their names
 
     @property
     def followers(self) -> tuple[str, ...]:
@@ -570,6 +586,7 @@ def default_windows(duration: float) -> dict[str, tuple[float, float]]:
         "max_abs_u": effort,
         "final_tracking_error": (max(0.0, duration - 1.0), duration),
         "diverged_at": (0.0, duration),
+        "error_norm_rms": (min(2.0, duration / 5), duration),
         "formation_error_pos": last5,
         "formation_error_yaw": last5,
         "min_separation": (0.0, duration),
@@ -837,15 +854,14 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
             raise fail("network", f"{e} (Assumption 2.5 of the seed)") from None
 
     T = spec.time.duration
-    windows = default_windows(T)
+    defaults = default_windows(T)
     known_metrics = metric_names(plant, ctl.type)
-    windows = {k: v for k, v in windows.items() if k in known_metrics}
-    for name, ws in spec.metrics.items():
-        if name not in known_metrics:
-            raise fail(
-                f"metrics.{name}",
-                unknown("metric", name, known_metrics, f"known for {plant.kind}"),
-            )
+    windows = {k: v for k, v in defaults.items() if k in known_metrics}
+    instances = _instances(spec, names, known_metrics, fail)
+    # a metric's own window first: an instance of it without a window takes that one
+    for name, ws in sorted(spec.metrics.items(), key=lambda kv: kv[0] in instances):
+        base = instances[name].base if name in instances else name
+        windows[name] = windows.get(base, defaults[base])
         w = ws.window
         if w is not None:
             if not (0 <= w[0] < w[1] <= T + 1e-12):
@@ -853,6 +869,7 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
                     f"metrics.{name}.window", f"needs 0 <= t1 < t2 <= duration ({T}), got {list(w)}"
                 )
             windows[name] = (float(w[0]), float(w[1]))
+    known_metrics += tuple(n for n in instances if n not in known_metrics)
     for k, c in enumerate(spec.checks):
         if c.metric not in known_metrics:
             raise fail(
@@ -863,7 +880,8 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
             raise fail(f"checks[{k}]", "a check needs a bound: max, min or both")
         for key in ("max", "min"):
             b = getattr(c, key)
-            vector_metric = c.metric in VECTOR_METRICS
+            base = instances[c.metric].base if c.metric in instances else c.metric
+            vector_metric = base in VECTOR_METRICS
             if isinstance(b, list) and (not vector_metric or len(b) != m):
                 want = f"a list of {m} bounds" if vector_metric else "one number"
                 raise fail(f"checks[{k}].{key}", f"{c.metric} takes {want}")
@@ -875,8 +893,44 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
         raise fail("time", "control period dt * control_every exceeds the duration")
     return Loaded(
         spec, file, plant, params, q0, qd0, leaders, disturbances, body, graph, offsets, links,
-        gains, windows, localization,
+        gains, windows, localization, instances,
     )  # fmt: skip
+
+
+def _instances(
+    spec: Scenario, names: list[str], known: tuple[str, ...], fail: Any
+) -> dict[str, MetricInstance]:
+    """The named metric instances of `metrics:` (an entry with a `metric`, `agents`, or a
+    metric computed only on request); every other entry only sets a known metric's window."""
+    out: dict[str, MetricInstance] = {}
+    index = {n: k for k, n in enumerate(names)}
+    for name, ws in spec.metrics.items():
+        base = ws.metric or name
+        at = f"metrics.{name}.metric" if ws.metric else f"metrics.{name}"
+        if base not in known + ON_REQUEST_METRICS:
+            raise fail(at, unknown("metric", base, known + ON_REQUEST_METRICS, "known"))
+        if ws.metric and name != base and name in known + ON_REQUEST_METRICS:
+            raise fail(f"metrics.{name}", f"'{name}' is a metric's name: an instance needs its own")
+        if ws.metric and not re.match(NAME_PATTERN, name):
+            raise fail(f"metrics.{name}", f"an instance's name must match {NAME_PATTERN}")
+        if not (ws.metric or ws.agents is not None or base in ON_REQUEST_METRICS):
+            continue
+        if base not in INSTANCE_METRICS:
+            raise fail(at, f"{base} has no instances (they are of {', '.join(INSTANCE_METRICS)})")
+        idx = None
+        if ws.agents is not None:
+            for k, a in enumerate(ws.agents):
+                if a not in index:
+                    raise fail(
+                        f"metrics.{name}.agents[{k}]", unknown("follower", a, names, "followers")
+                    )
+                if a in ws.agents[:k]:
+                    raise fail(f"metrics.{name}.agents[{k}]", f"'{a}' listed twice")
+            if not ws.agents:
+                raise fail(f"metrics.{name}.agents", "needs at least one follower")
+            idx = tuple(index[a] for a in ws.agents)
+        out[name] = MetricInstance(base, idx)
+    return out
 
 
 ALL = "*"  # disturbance, localization key: every follower without an entry of its own

@@ -146,7 +146,9 @@ class Context:
     def _fill(self, rec: dict[str, Any], result: Result, loaded: Loaded) -> None:
         """The record of a finished run: metrics, cost, status and reason."""
         cfg = self.config
-        values = met.compute(result, loaded.windows, loaded.plant, graph=loaded.graph)
+        values = met.compute(
+            result, loaded.windows, loaded.plant, graph=loaded.graph, instances=loaded.instances
+        )
         cost = values[cfg.cost]
         rec["metrics"] = json_safe(values)
         rec["steps"] = result.steps
