@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 from numba import NumbaExperimentalFeatureWarning
 
+from mjsync import sensing
 from mjsync.channels import CHANNELS, ChannelSpec
 from mjsync.channels.echo import Echo
 from mjsync.controllers import CONTROLLERS, Gains
@@ -89,6 +90,7 @@ class Result:
     tau_hat: np.ndarray | None = None  # (T, n_links) its receiver's estimate
     failed: str | None = None  # a run-time failure (an expression not finite): when and why
     interrupted: str | None = None  # Ctrl-C: when ("interrupted at t = ... s")
+    sensing: np.ndarray | None = None  # (K, 3) [t, receiver, sender] of each sensing event
 
     def of_agents(self, idx: Sequence[int]) -> Result:
         """The same run restricted to the agents `idx` (their arrays; leaders, times kept)."""
@@ -337,6 +339,7 @@ class Runner:
         F = 2 * m + self.law.n_published
         FL = 3 * m
         E, P, nL = len(g.senders), len(g.b), len(L.leaders)
+        self.E = E
         fol_pairs, pin_pairs = g.links(), g.pin_edges()
         fol_specs, pin_specs = [L.links[p] for p in fol_pairs], [L.links[p] for p in pin_pairs]
         t_all = np.arange(self.n_ctrl) * self.dt_control
@@ -348,6 +351,16 @@ class Runner:
         if self.law.self_delay:  # inbox rows E + e: edge e's echo, 2E + p: pin p's
             self.fol_channels.add_echo(fol_specs + pin_specs, E)
             senders = np.concatenate([g.senders, receivers(g.eoff), receivers(g.poff)])
+        if self.law.senses:  # rows R + e: follower edge e's last sensed x_j - x_i
+            senders = np.concatenate([senders, g.senders])
+            sn = L.spec.sensing
+            assert sn is not None  # the loader asks for it
+            self.sensing_events = sensing.schedule(
+                g.eoff, g.followers, L.spec.seed, sn.rate_hz, sn.probability,
+                self.dt_control, self.n_ctrl,
+            )  # fmt: skip
+        else:
+            self.sensing_events = np.zeros((0, 2), dtype=np.int64)
         H = self.fol_channels.history()
         HL = self.pin_channels.history()
         self._net = Net(
@@ -358,6 +371,8 @@ class Runner:
             _f64((B, N, H, F)), _f64(H), _f64((B, nL, HL, FL)), _f64(HL), _f64((B, nL, FL)),
             _i64([H - 1, 0, H, HL - 1, 0, HL]),
         )  # fmt: skip
+        if self.law.senses:
+            self._net.inbox_t[:, len(senders) - E :] = sensing.NEVER
         self._chan_states = (self.fol_channels.states(B), self.pin_channels.states(B))
         publish, control, publishes = self.law.compiled()
         rngs = [stream(L.spec.seed, "controller", i) for i in L.followers]
@@ -408,6 +423,15 @@ class Runner:
 
     def _hooks_of(self, stage: str) -> list[Hook]:
         return [h for h in self.hooks if h.stage == stage]
+
+    def _sensed_until(self, k: int) -> np.ndarray | None:
+        """(K, 3) [t, receiver, sender] of the sensing events before control step k."""
+        if not self.law.senses:
+            return None
+        ev = self.sensing_events[self.sensing_events[:, 0] < k]
+        g = self.loaded.graph
+        recv = receivers(g.eoff)
+        return np.column_stack([ev[:, 0] * self.dt_control, recv[ev[:, 1]], g.senders[ev[:, 1]]])
 
     def localization_rows(self, t: np.ndarray) -> np.ndarray:
         """(len(t), N, 2m): [Delta x_i | Delta x_i'] of every follower at times t, the errors of
@@ -463,6 +487,11 @@ class Runner:
         k = round(t / self.dt_control)
         with _compiled_calls():
             K.sense(self._sim, self._net.X, self.m)
+            if self.law.senses:
+                rows = sensing.table(self.sensing_events, k, k + 1, self.E)[0]
+                net = self._net
+                K.sense_neighbours(net.X, net.inbox, net.inbox_t, net.inbox.shape[1] - self.E,
+                                   rows, net.eoff, net.senders, t, self.m)  # fmt: skip
             loc = self.localization_rows(np.array([t]))
             if len(loc):
                 K.localize(self._net.X, loc[0], self.m)
@@ -508,6 +537,12 @@ class Runner:
             lead = self.leader_rows(t, lead_buf[: k1 - k0])
             return lead, self._hooks(k0, k1), self.localization_rows(t)
 
+        def sensed(k0: int, k1: int) -> np.ndarray:
+            """(k1 - k0, E) the follower edges sensed at steps k0..k1-1; (0, E) without."""
+            if not self.law.senses:
+                return np.zeros((0, self.E))
+            return sensing.table(self.sensing_events, k0, k1, self.E)
+
         def first_failing(k0: int, k1: int) -> int:
             """The first step of k0..k1-1 whose tables fail (they do for k0..k1-1)."""
             lo, hi = k0, k1  # tables of lo..mid-1 fine or not: bisect on the end
@@ -530,7 +565,7 @@ class Runner:
             hooks = self._hooks(k0, k1) if hooks is None else hooks
             loc = self.localization_rows(np.zeros(0)) if loc is None else loc
             args = (k0, k1, timing, self._sim, self._net, self._law, self._chans(k0, k1),
-                    hooks, rec, lead, loc)  # fmt: skip
+                    hooks, rec, lead, loc, sensed(k0, k1))  # fmt: skip
             if not compiled:
                 out = K.run_chunk(*args)
                 sig = tuple(K.run_chunk.typeof_pyval(a) for a in args)
@@ -631,6 +666,7 @@ class Runner:
                 aborted=aborted[b],
                 failed=failures[b],
                 interrupted=interrupted,
+                sensing=self._sensed_until(int(done[b])),
                 loop_time_s=loop_time,
                 steps=int(steps[b]),
                 reference=None if reference is None else reference[: done[b]],

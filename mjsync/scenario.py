@@ -232,6 +232,11 @@ class LocalizationSpec(Strict):
     )
 
 
+class SensingSpec(Strict):
+    rate_hz: float = Field(gt=0, allow_inf_nan=False, description="sensor ticks per second")
+    probability: float = Field(ge=0, le=1, description="of sensing one neighbour at a tick")
+
+
 class LinkSpec(Strict):
     """The channel model of one directed link sender -> receiver (a follower or a leader)."""
 
@@ -294,6 +299,7 @@ class Scenario(Strict):
     network: NetworkSpec
     disturbance: dict[str, DisturbanceSpec] = Field(default_factory=dict)
     localization: dict[str, LocalizationSpec] = Field(default_factory=dict)
+    sensing: SensingSpec | None = None
     comms: CommsSpec = Field(default_factory=CommsSpec)
     controller: ControllerSpec
     metrics: dict[str, WindowSpec] = Field(
@@ -817,6 +823,7 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
             unknown("controller", ctl.type, sorted(CONTROLLERS)),
         )
     cls = CONTROLLERS[ctl.type]
+    _check_sensing(spec, cls, fail)
     for i in ctl.per_agent:
         if i not in known:
             raise fail(f"controller.per_agent.{i}", unknown("follower", i, names, "followers"))
@@ -895,6 +902,26 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
         spec, file, plant, params, q0, qd0, leaders, disturbances, body, graph, offsets, links,
         gains, windows, localization, instances,
     )  # fmt: skip
+
+
+def _check_sensing(spec: Scenario, law: type, fail: Any) -> None:
+    """`sensing` is given exactly for a law that senses, its period a multiple of the control
+    period (its ticks fall on control steps)."""
+    ts, sn = spec.time, spec.sensing
+    if sn is None:
+        if law.senses:
+            raise fail("sensing", f"the {spec.controller.type} controller needs sensing")
+        return
+    if not law.senses:
+        raise fail("sensing", f"the {spec.controller.type} controller does not use sensing")
+    dt_c = ts.dt * ts.control_every
+    every = 1.0 / (sn.rate_hz * dt_c)
+    if round(every) < 1 or abs(every - round(every)) > 1e-6 * every:
+        raise fail(
+            "sensing.rate_hz",
+            f"a sensor period of {1 / sn.rate_hz:g} s is not a multiple of the control "
+            f"period {dt_c:g} s",
+        )
 
 
 def _instances(

@@ -51,6 +51,9 @@ class Law:
     # reads its own history at its delay estimates: the inbox has 2E + P rows, the follower
     # edges' messages, then each follower edge's echo, then each pin's (mjsync.channels.echo)
     self_delay: ClassVar[bool] = False
+    # reads intermittent measurements of its neighbours' true relative positions: E more inbox
+    # rows after the channel rows (mjsync.sensing); the scenario must give `sensing`
+    senses: ClassVar[bool] = False
     description: ClassVar[str] = ""
     publish_kernel: ClassVar[object | None] = None  # numba dispatchers with the LAW signature
     control_kernel: ClassVar[object]

@@ -3,6 +3,7 @@
 One control step (time t = k * dt_control):
     sense       X[b, i, :2m] = q_i, q_i' of every lane b (the plant's coordinate maps)
     record      t, q, q' (true) of every lane; lane 0's qpos at the recording's frame times
+    sense       a sensing law's in-edges sensed this step: x_j - x_i (true) into its inbox
     localize    each agent's own estimate x_hat = x + its error (when the scenario has any):
                 from here on X holds what the agent believes, uses and broadcasts
     broadcast   the leaders' and followers' rows enter their senders' history (ring buffers)
@@ -57,6 +58,21 @@ def localize(X, err, m):
         for i in range(X.shape[1]):
             for c in range(2 * m):
                 X[b, i, c] += err[i, c]
+
+
+@numba.njit(cache=True, _nrt=False)
+def sense_neighbours(X, inbox, inbox_t, row0, sensed, eoff, senders, t, m):
+    """Where sensed[e] > 0: inbox[b, row0 + e, :m] = x_j - x_i (X the true states), stamped
+    t, for edge e (j -> i) of every lane (mjsync.sensing)."""
+    N = X.shape[1]
+    for i in range(N):
+        for e in range(eoff[i], eoff[i + 1]):
+            if sensed[e] > 0.0:
+                j = senders[e]
+                for b in range(X.shape[0]):
+                    for c in range(m):
+                        inbox[b, row0 + e, c] = X[b, j, c] - X[b, i, c]
+                    inbox_t[b, row0 + e] = t
 
 
 @numba.njit(cache=True, _nrt=False)
@@ -129,9 +145,11 @@ def _hooks(hs, kk, j, t, lane, qpos, qvel, qfrc, nbad, u):
 
 
 @numba.njit(cache=True, _nrt=False)
-def run_chunk(k0, k1, timing, sim, net, law, chans, hooks, rec, leaders, loc):
+def run_chunk(k0, k1, timing, sim, net, law, chans, hooks, rec, leaders, loc, sensing):
     """Control steps k0 .. k1-1 (leaders (k1 - k0, L, 3m): their broadcast at each step; loc
-    (k1 - k0, N, 2m): the agents' errors of their own state estimates, or (0, N, 2m): none).
+    (k1 - k0, N, 2m): the agents' errors of their own state estimates, or (0, N, 2m): none;
+    sensing (k1 - k0, E) the follower edges sensed at each step, or (0, E): a law that does
+    not sense; its rows start after the E channel rows of a law that does not self-delay)
     Returns the next k: k1, or earlier when a lane stopped (rec's stop rows say which)."""
     dt, dt_c, n_sub = timing
     model, step_fn, nq, nv, nu = sim.model, sim.step, sim.nq, sim.nv, sim.nu
@@ -153,6 +171,9 @@ def run_chunk(k0, k1, timing, sim, net, law, chans, hooks, rec, leaders, loc):
                 for c in range(m):
                     Q[k, lid, i, c] = X[b, i, c]
                     QD[k, lid, i, c] = X[b, i, m + c]
+        if sensing.shape[0] > 0:
+            sense_neighbours(X, net.inbox, net.inbox_t, net.inbox.shape[1] - sensing.shape[1],
+                             sensing[kk], net.eoff, net.senders, t, m)  # fmt: skip
         if loc.shape[0] > 0:
             localize(X, loc[kk], m)
         f = frame_idx[k]
