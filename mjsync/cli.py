@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import subprocess
 import sys
 import traceback
@@ -66,6 +67,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     rep = run(loaded, out, record=not args.no_record)
     print_report(rep)
     print("  wrote " + ", ".join(str(f) for f in rep.files))
+    rrd = next((f for f in rep.files if f.suffix == ".rrd"), None)
+    if rrd is not None:
+        print(f"  view:  mjsync view {rrd}")
     if rep.result.interrupted is not None:
         return EXIT_INTERRUPTED
     if rep.failed:
@@ -117,6 +121,13 @@ def cmd_view(args: argparse.Namespace) -> int:
     rrd = Path(args.recording)
     if not rrd.is_file():
         raise ScenarioError(rrd, "", "no such recording file")
+    headless = sys.platform.startswith("linux") and not (
+        os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+    )
+    if headless and not args.web:
+        raise ScenarioError(
+            rrd, "", f"no display here (DISPLAY is unset): use `mjsync view --web {rrd}`"
+        )
     cmd = [sys.executable, "-m", "rerun", str(rrd), "--bind", args.bind]
     if args.web:
         cmd.insert(3, "--web-viewer")

@@ -226,6 +226,7 @@ def test_view_listens_on_loopback_unless_told(tmp_path: Path, monkeypatch, capsy
     rrd.write_bytes(b"")
     calls: list[list[str]] = []
     monkeypatch.setattr(cli.subprocess, "call", lambda cmd: calls.append(cmd) or 0)
+    monkeypatch.setenv("DISPLAY", ":0")
     extra = ["--web"] if web else []
     assert main(["view", str(rrd), *extra]) == 0
     cmd = calls[-1]
@@ -258,3 +259,25 @@ def test_ctrl_c_writes_the_run_so_far_and_exits_130(variant, tmp_path, monkeypat
     assert m["interrupted"] == "interrupted at t = 0.5 s" and m["partial"] is True
     tr = np.load(out / "trajectory.npz")
     assert len(tr["t"]) == 500 and np.isfinite(tr["q"]).all()
+
+
+def test_view_without_a_display_says_use_web(tmp_path: Path, monkeypatch, capsys) -> None:
+    import mjsync.cli as cli
+
+    rrd = tmp_path / "r.rrd"
+    rrd.write_bytes(b"")
+    monkeypatch.setattr(cli.sys, "platform", "linux")
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    monkeypatch.setattr(cli.subprocess, "call", lambda cmd: pytest.fail("viewer started"))
+    assert main(["view", str(rrd)]) == 2
+    err = capsys.readouterr().err
+    assert (
+        err == f"error: {rrd}: no display here (DISPLAY is unset): use `mjsync view --web {rrd}`\n"
+    )
+
+
+def test_run_prints_the_view_command(variant, tmp_path, capsys) -> None:
+    out = tmp_path / "out"
+    assert main(["run", str(variant(SHORT)), "--out", str(out)]) == 0
+    assert f"  view:  mjsync view {out / 'recording.rrd'}\n" in capsys.readouterr().out
