@@ -561,6 +561,11 @@ def blueprint(rec_in: RecordingInput) -> rrb.Blueprint:
     )
 
 
+# a zoomed-out plot shows each pixel column's min and max (the envelope): the viewer's default,
+# the average, flattens a control that switches sign every step to 0 and halves a short peak
+AGGREGATION = rr.components.AggregationPolicy.MinMax
+
+
 def write_recording(path: Path, rec_in: RecordingInput) -> None:
     """Write ``rec_in`` to the ``.rrd`` file ``path`` with its default blueprint."""
     path = Path(path)
@@ -617,13 +622,14 @@ def write_recording(path: Path, rec_in: RecordingInput) -> None:
     if plots:
         for plot, v in zip(plots, values, strict=True):
             series.add(plot, scalars, rr.components.ScalarBatch(v).as_arrow_array())
-        static.split(plots, rr.SeriesLines(names=names, colors=colors).as_component_batches())
+        lines = rr.SeriesLines(names=names, colors=colors, aggregation_policy=AGGREGATION)
+        static.split(plots, lines.as_component_batches())
     for sub, arr in rec_in.extra_series.items():
         v = np.asarray(arr, dtype=np.float64)
         v = v if v.ndim == 2 else v[:, None]
         sub, k = sub.strip("/"), v.shape[1]
         names = [sub] if k == 1 else [f"{sub}[{c}]" for c in range(k)]
-        static.add_row(f"plots/{sub}", rr.SeriesLines(names=names))
+        static.add_row(f"plots/{sub}", rr.SeriesLines(names=names, aggregation_policy=AGGREGATION))
         offsets = pa.array(np.arange(n_steps + 1, dtype=np.int32) * k)
         column = pa.ListArray.from_arrays(offsets, rr.components.ScalarBatch(v).as_arrow_array())
         series.add(f"plots/{sub}", scalars, column)

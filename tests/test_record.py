@@ -343,3 +343,22 @@ def test_bad_shapes_rejected(tmp_path: Path) -> None:
     rec_in.error = rec_in.error[:, :1]
     with pytest.raises(ValueError, match="error"):
         write_recording(tmp_path / "bad.rrd", rec_in)
+
+
+def test_every_series_shows_its_envelope(small: tuple[RecordingInput, Path]) -> None:
+    """Zoomed out, a plot shows each pixel column's min and max, not the average that hides a
+    control switching sign every step (every series line: aggregation MinMax)."""
+    _, path = small
+    chunks = _chunks(path)
+    plotted = {
+        c.entity_path for c in chunks if c.entity_path.startswith("/plots/") and not c.is_static
+    }
+    policy: dict[str, list] = {}
+    for c in chunks:
+        if c.is_static and c.entity_path.startswith("/plots/"):
+            col = c.to_record_batch().to_pydict().get("SeriesLines:aggregation_policy")
+            if col is not None:
+                policy[c.entity_path] = col[0]
+    minmax = int(rr.components.AggregationPolicy.MinMax.value)
+    assert plotted and plotted <= set(policy), sorted(plotted - set(policy))
+    assert all(v == [minmax] for v in policy.values()), policy
