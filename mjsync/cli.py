@@ -118,17 +118,19 @@ def cmd_validate(args: argparse.Namespace) -> int:
 
 
 def cmd_view(args: argparse.Namespace) -> int:
-    rrd = Path(args.recording)
-    if not rrd.is_file():
-        raise ScenarioError(rrd, "", "no such recording file")
+    files = [Path(r) for r in args.recordings]
+    for f in files:
+        if not f.is_file():
+            raise ScenarioError(f, "", "no such recording file")
+    rrd = " ".join(str(f) for f in files)
     headless = sys.platform.startswith("linux") and not (
         os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
     )
     if headless and not args.web:
         raise ScenarioError(
-            rrd, "", f"no display here (DISPLAY is unset): use `mjsync view --web {rrd}`"
+            files[0], "", f"no display here (DISPLAY is unset): use `mjsync view --web {rrd}`"
         )
-    cmd = [sys.executable, "-m", "rerun", str(rrd), "--bind", args.bind]
+    cmd = [sys.executable, "-m", "rerun", *map(str, files), "--bind", args.bind]
     if args.web:
         cmd.insert(3, "--web-viewer")
     if args.bind not in LOOPBACK:
@@ -280,7 +282,7 @@ def parser() -> argparse.ArgumentParser:
     v.add_argument("scenarios", nargs="+")
     v.set_defaults(fn=cmd_validate)
     w = sub.add_parser("view", help="open a recording in the Rerun viewer")
-    w.add_argument("recording")
+    w.add_argument("recordings", nargs="+", help="one .rrd, or several to compare side by side")
     w.add_argument("--web", action="store_true", help="serve the web viewer instead")
     w.add_argument(
         "--bind", default="127.0.0.1",

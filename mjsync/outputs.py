@@ -3,6 +3,7 @@ recording.rrd."""
 
 from __future__ import annotations
 
+import hashlib
 import io
 import json
 import math
@@ -66,6 +67,14 @@ def poses(model: mujoco.MjModel, qpos: np.ndarray, qadr: np.ndarray | None = Non
     return xpos, xquat
 
 
+def recording_name(loaded: Any, path: Path) -> str:
+    """'<scenario> seed <seed> gains <hash> (<run folder>)': which run a recording is, as the
+    viewer lists it (the hash: sha256 of every follower's gains, first 8 hex digits)."""
+    gains = {i: g.model_dump(mode="json") for i, g in loaded.gains.items()}
+    h = hashlib.sha256(json.dumps(gains, sort_keys=True).encode()).hexdigest()[:8]
+    return f"{loaded.spec.name} seed {loaded.spec.seed} gains {h} ({path.parent.name})"
+
+
 def write_recording(path: Path, runner: Runner, result: Result) -> None:
     """Rerun recording of the run: poses of every body, the leaders' ghosts, the network, and
     time series of tracking errors and efforts (see mjsync.record)."""
@@ -98,7 +107,7 @@ def write_recording(path: Path, runner: Runner, result: Result) -> None:
         if not world.plant.shared_frame:
             vehicles["extra_label"] = "channel delays tau and estimates tau_hat (s)"
     rec_in = record.RecordingInput(
-        name=result.name,
+        name=recording_name(runner.loaded, path),
         model=world.model,
         frame_t=fr.t,
         xpos=xpos,

@@ -52,6 +52,7 @@ writing the ~4 MB file on the sink thread (the 16 series are ~90% of it).
 from __future__ import annotations
 
 import functools
+import uuid
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -124,7 +125,7 @@ class GhostTrack:  # a leader's reference drawn as a translucent "ghost" copy of
 
 @dataclass
 class RecordingInput:
-    name: str  # scenario name, used as recording id (app id "mjsync")
+    name: str  # the recording's name as the viewer lists it (app id "mjsync")
     model: mujoco.MjModel  # the composed world model holding every agent
     frame_t: np.ndarray  # (F,) times of the pose frames (display rate, e.g. 50 Hz)
     xpos: np.ndarray  # (F, model.nbody, 3)
@@ -147,6 +148,7 @@ class RecordingInput:
     leader_paths: dict[str, np.ndarray] = field(default_factory=dict)
     error_label: str = "tracking error"  # the error view's title ("formation error")
     extra_label: str = "other series"  # the extra series' view title
+    recording_id: str | None = None  # None: a fresh uuid4
 
 
 # --------------------------------------------------------------------------------------------
@@ -594,7 +596,8 @@ def write_recording(path: Path, rec_in: RecordingInput) -> None:
     if path.is_file() and not path.is_symlink():
         # replace, not truncate: on ext4, truncating a just-written file flushes it first
         path.unlink()
-    rec = rr.RecordingStream(APP_ID, recording_id=rec_in.name)
+    # a fresh id per recording: two runs of one scenario opened together stay two recordings
+    rec = rr.RecordingStream(APP_ID, recording_id=rec_in.recording_id or str(uuid.uuid4()))
     rec.save(path)  # the blueprint goes last, so that the file sink starts on the data
     rec.send_recording_name(rec_in.name)
 

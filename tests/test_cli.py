@@ -281,3 +281,37 @@ def test_run_prints_the_view_command(variant, tmp_path, capsys) -> None:
     out = tmp_path / "out"
     assert main(["run", str(variant(SHORT)), "--out", str(out)]) == 0
     assert f"  view:  mjsync view {out / 'recording.rrd'}\n" in capsys.readouterr().out
+
+
+def test_two_runs_are_two_recordings_and_open_together(variant, tmp_path, monkeypatch) -> None:
+    from rerun.chunk import RrdReader
+
+    import mjsync.cli as cli
+
+    p = variant(SHORT)
+    outs = [tmp_path / "a", tmp_path / "b"]
+    for out in outs:
+        assert main(["run", str(p), "--out", str(out)]) == 0
+    ids = [RrdReader(o / "recording.rrd").recordings()[0].recording_id for o in outs]
+    assert ids[0] != ids[1]
+    calls: list[list[str]] = []
+    monkeypatch.setattr(cli.subprocess, "call", lambda cmd: calls.append(cmd) or 0)
+    monkeypatch.setenv("DISPLAY", ":0")
+    files = [str(o / "recording.rrd") for o in outs]
+    assert main(["view", *files]) == 0
+    assert calls[-1][3:5] == files
+
+
+def test_a_recording_is_named_by_scenario_seed_gains_and_folder(variant, tmp_path) -> None:
+    from mjsync.outputs import recording_name
+    from mjsync.scenario import load as load_scenario
+
+    p = variant(SHORT)
+    a = recording_name(load_scenario(p), tmp_path / "run1" / "recording.rrd")
+    b = recording_name(load_scenario(p, seed=9), tmp_path / "run1" / "recording.rrd")
+    c = recording_name(
+        load_scenario(variant({**SHORT, "controller": {"gains": {"k": 51}}}, name="v2.yaml")),
+        tmp_path / "run1" / "recording.rrd",
+    )
+    assert a.startswith("ch2_sync_rise seed 1 gains ") and a.endswith(" (run1)")
+    assert a.replace("seed 1", "seed 9") == b and a.split()[4] != c.split()[4]

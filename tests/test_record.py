@@ -264,8 +264,13 @@ def test_static_content(small: tuple[RecordingInput, Path]) -> None:
     assert ghost["Capsules3D:colors"] == [_rgba32(255, 200, 0, round(0.35 * 255))]
     # series styles: one name and colour per entity; the second coordinate a lighter shade
     style = _static_row(chunks, "/plots/error/b/q2")
-    assert style == {"SeriesLines:names": ["b q2"], "SeriesLines:colors": [_rgba32(232, 136, 137)]}
-    assert _static_row(chunks, "/plots/delay/a") == {"SeriesLines:names": ["delay/a"]}
+    minmax = int(rr.components.AggregationPolicy.MinMax.value)
+    assert style == {"SeriesLines:names": ["b q2"], "SeriesLines:colors": [_rgba32(232, 136, 137)],
+                     "SeriesLines:aggregation_policy": [minmax]}  # fmt: skip
+    assert _static_row(chunks, "/plots/delay/a") == {
+        "SeriesLines:names": ["delay/a"],
+        "SeriesLines:aggregation_policy": [minmax],
+    }
     label = _static_row(chunks, "/world/agents/b/label")
     assert label["Points3D:labels"] == ["b"] and label["Points3D:show_labels"] == [True]
     np.testing.assert_allclose(label["Points3D:positions"], [rec_in.agents[1].base], atol=1e-6)
