@@ -311,17 +311,22 @@ class _Geoms:
         model: mujoco.MjModel,
         body_ids: Iterable[int],
         prefix: str,
-        rgb: tuple[int, int, int] | None = None,
+        rgb: tuple[int, int, int] | Sequence[tuple[int, int, int]] | None = None,
         alpha: float | None = None,
     ) -> list[str]:
         """Gather the geoms of ``body_ids``; return the body entity paths ``root/<body>``.
 
-        ``rgb``/``alpha`` override the geoms' own colour/opacity (ghosts)."""
+        ``rgb``/``alpha`` override the geoms' own colour/opacity: one colour (ghosts), or one
+        per body of ``body_ids`` (an agent in its own colour, its links in shades of it)."""
         gtype, rgba, drawn, geoms_of = self._tables(model)
-        override = None if rgb is None else np.asarray(rgb, dtype=np.float64) / 255.0
+        body_ids = list(body_ids)
+        per_body: list[np.ndarray | None] = [None] * len(body_ids)
+        if rgb is not None:
+            cols = [rgb] * len(body_ids) if isinstance(rgb[0], int | float) else list(rgb)
+            per_body = [np.asarray(c, dtype=np.float64) / 255.0 for c in cols]
         mesh = int(mujoco.mjtGeom.mjGEOM_MESH)
         bodies = []
-        for bid in body_ids:
+        for bid, override in zip(body_ids, per_body, strict=True):
             body = _entity_part(_strip_prefix(model.body(bid).name or f"body{bid}", prefix))
             path = f"{root}/{body}"
             bodies.append(path)
@@ -426,6 +431,14 @@ _DRAWN_TYPES = tuple(
         mujoco.mjtGeom.mjGEOM_MESH,
     )
 )
+
+
+def _body_shades(base: tuple[int, int, int], n: int) -> list[tuple[int, int, int]]:
+    """n shades of one agent colour for its bodies (its base darker, distal links lighter)."""
+    return [
+        tuple(round(c * (1 - 0.45 * (n - 1 - k) / max(n - 1, 1))) for c in base)  # type: ignore[misc]
+        for k in range(n)
+    ]
 
 
 def _series_colors(base: tuple[int, int, int], m: int) -> list[list[int]]:
@@ -646,7 +659,8 @@ def write_recording(path: Path, rec_in: RecordingInput) -> None:
     for a in rec_in.agents:
         ids = [b for b in a.body_ids if b != 0]  # not the world body
         root = f"world/agents/{_entity_part(a.name)}"
-        bodies += geoms.add(root, rec_in.model, ids, f"{a.name}/")
+        colour = _PALETTE[len(pos) % len(_PALETTE)]  # the agent's label and series colour
+        bodies += geoms.add(root, rec_in.model, ids, f"{a.name}/", _body_shades(colour, len(ids)))
         pos.append(np.asarray(rec_in.xpos)[:, ids])
         quat.append(np.asarray(rec_in.xquat)[:, ids])
     for j, g in enumerate(rec_in.ghosts):

@@ -14,6 +14,7 @@ import pytest
 import rerun as rr
 from rerun.chunk import RrdReader
 
+from mjsync import record
 from mjsync.record import (
     AgentTrack,
     GhostTrack,
@@ -251,7 +252,13 @@ def test_static_content(small: tuple[RecordingInput, Path]) -> None:
     np.testing.assert_allclose(cap["Capsules3D:lengths"], [0.5], atol=1e-6)  # fromto 0..0.5
     np.testing.assert_allclose(cap["Capsules3D:radii"], [0.03], atol=1e-6)
     np.testing.assert_allclose(cap["Capsules3D:translations"], [[0, 0, -0.25]], atol=1e-6)
-    assert cap["Capsules3D:colors"] == [_rgba32(51, 128, 217)]  # rgba 0.2 0.5 0.85 1
+    # agent a in its own colour (its label's and series'), its links in shades of it: the body
+    # furthest out as is, the base darkest
+    ids = [b for b in rec_in.agents[0].body_ids if b != 0]
+    shades = record._body_shades(record._PALETTE[0], len(ids))
+    assert shades[-1] == record._PALETTE[0] and all(sum(a) < sum(shades[-1]) for a in shades[:-1])
+    k = ids.index(int(model.geom_bodyid[gid]))
+    assert cap["Capsules3D:colors"] == [_rgba32(*shades[k])]
     assert cap["Capsules3D:fill_mode"] == [rr.components.FillMode.Solid.value]
     tip = _static_row(chunks, "/world/agents/b/link2/tip")
     np.testing.assert_allclose(tip["Boxes3D:half_sizes"], [[0.03, 0.03, 0.03]], atol=1e-6)
