@@ -120,6 +120,8 @@ def write_recording(path: Path, runner: Runner, result: Result) -> None:
         pins=graph.pin_edges(),
         t=result.t[k],
         coord_names=result.coords,
+        units=list(world.plant.units),
+        effort_units=list(world.plant.effort_units),
         error=result.error[k],
         effort=result.u[k],
         **vehicles,

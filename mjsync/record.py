@@ -149,6 +149,8 @@ class RecordingInput:
     error_label: str = "tracking error"  # the error view's title ("formation error")
     extra_label: str = "other series"  # the extra series' view title
     recording_id: str | None = None  # None: a fresh uuid4
+    units: list[str] = field(default_factory=list)  # of each coordinate ("rad"), or none
+    effort_units: list[str] = field(default_factory=list)  # of each effort ("N m")
 
 
 # --------------------------------------------------------------------------------------------
@@ -552,11 +554,21 @@ def _eye(rec_in: RecordingInput) -> rrb.EyeControls3D:
 # public API
 
 
+def _units(units: Sequence[str]) -> str:
+    """' (rad)', ' (N, N m)' for a view title: the distinct units in order; '' for none."""
+    seen = list(dict.fromkeys(u for u in units if u))
+    return f" ({', '.join(seen)})" if seen else ""
+
+
 def blueprint(rec_in: RecordingInput) -> rrb.Blueprint:
     """Default layout: 3D view framing all agents | tracking error over control effort."""
     plots: list[rrb.TimeSeriesView] = [
-        rrb.TimeSeriesView(origin="plots/error", name=rec_in.error_label),
-        rrb.TimeSeriesView(origin="plots/effort", name="control effort"),
+        rrb.TimeSeriesView(
+            origin="plots/error", name=f"{rec_in.error_label} e{_units(rec_in.units)}"
+        ),
+        rrb.TimeSeriesView(
+            origin="plots/effort", name=f"control effort u{_units(rec_in.effort_units)}"
+        ),
     ]
     if rec_in.extra_series:
         plots.append(
@@ -627,12 +639,13 @@ def write_recording(path: Path, rec_in: RecordingInput) -> None:
         ]
     )
     names, colors, plots = [], [], []
-    for kind in ("error", "effort"):
+    for kind, symbol, units in (("error", "e", rec_in.units), ("effort", "u", rec_in.effort_units)):
         for i, a in enumerate(rec_in.agents):
             shades = _series_colors(_PALETTE[i % len(_PALETTE)], m)
             for j, coord in enumerate(rec_in.coord_names):
                 plots.append(f"plots/{kind}/{_entity_part(a.name)}/{_entity_part(coord)}")
-                names.append(f"{a.name} {coord}")
+                unit = f" ({units[j]})" if j < len(units) and units[j] else ""
+                names.append(f"{symbol} {a.name} {coord}{unit}")
                 colors.append(shades[j])
     scalars = rr.Scalars.descriptor_scalars()
     if plots:

@@ -272,7 +272,8 @@ def test_static_content(small: tuple[RecordingInput, Path]) -> None:
     # series styles: one name and colour per entity; the second coordinate a lighter shade
     style = _static_row(chunks, "/plots/error/b/q2")
     minmax = int(rr.components.AggregationPolicy.MinMax.value)
-    assert style == {"SeriesLines:names": ["b q2"], "SeriesLines:colors": [_rgba32(232, 136, 137)],
+    assert style == {"SeriesLines:names": ["e b q2"],
+                     "SeriesLines:colors": [_rgba32(232, 136, 137)],
                      "SeriesLines:aggregation_policy": [minmax]}  # fmt: skip
     assert _static_row(chunks, "/plots/delay/a") == {
         "SeriesLines:names": ["delay/a"],
@@ -374,3 +375,23 @@ def test_every_series_shows_its_envelope(small: tuple[RecordingInput, Path]) -> 
     minmax = int(rr.components.AggregationPolicy.MinMax.value)
     assert plotted and plotted <= set(policy), sorted(plotted - set(policy))
     assert all(v == [minmax] for v in policy.values()), policy
+
+
+def test_series_and_views_carry_symbols_and_units(small, tmp_path) -> None:
+    import dataclasses
+
+    rec_in, _ = small
+    with_units = dataclasses.replace(rec_in, units=["rad", "rad"], effort_units=["N m", "N m"])
+    path = tmp_path / "units.rrd"
+    write_recording(path, with_units)
+    chunks = _chunks(path)
+    assert _static_row(chunks, "/plots/error/a/q1")["SeriesLines:names"] == ["e a q1 (rad)"]
+    assert _static_row(chunks, "/plots/effort/b/q2")["SeriesLines:names"] == ["u b q2 (N m)"]
+    assert record._units(["m", "m", "rad"]) == " (m, rad)" and record._units(["", ""]) == ""
+
+    def names(node) -> list[str]:
+        own = [getattr(node, "name", None) or ""]
+        return own + [n for c in getattr(node, "contents", None) or [] for n in names(c)]
+
+    views = names(record.blueprint(with_units).root_container)
+    assert "tracking error e (rad)" in views and "control effort u (N m)" in views

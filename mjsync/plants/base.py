@@ -70,6 +70,9 @@ class Plant(ABC):
     # coordinates that are positions (m) and angles (rad), for the formation metrics
     position_coords: ClassVar[tuple[int, ...]] = ()
     angle_coords: ClassVar[tuple[int, ...]] = ()
+    # units of each coordinate and of its generalized force ("" where the seed gives none)
+    units: ClassVar[tuple[str, ...]] = ()
+    effort_units: ClassVar[tuple[str, ...]] = ()
 
     @property
     def m(self) -> int:

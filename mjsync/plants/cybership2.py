@@ -163,6 +163,8 @@ class Hydrodynamics(Hook):
 class CyberShip2(Plant):
     kind: ClassVar[str] = "cybership2"
     coords: ClassVar[tuple[str, ...]] = ("x", "y", "psi")
+    units: ClassVar[tuple[str, ...]] = ("m", "m", "rad")
+    effort_units: ClassVar[tuple[str, ...]] = ("N", "N", "N m")
     joints: ClassVar[tuple[str, ...]] = ("x", "y", "psi")
     actuators: ClassVar[tuple[str, ...]] = ("Fx", "Fy", "Mz")
     Params: ClassVar[type[PlantParams]] = ShipParams

@@ -22,6 +22,8 @@ class PointMassParams(PlantParams):
 class PointMass(Plant):
     kind: ClassVar[str] = "point_mass"
     coords: ClassVar[tuple[str, ...]] = ("x",)
+    units: ClassVar[tuple[str, ...]] = ("m",)
+    effort_units: ClassVar[tuple[str, ...]] = ("N",)
     joints: ClassVar[tuple[str, ...]] = ("x",)
     actuators: ClassVar[tuple[str, ...]] = ("u",)
     Params: ClassVar[type[PlantParams]] = PointMassParams

@@ -370,6 +370,8 @@ class BodyDisturbance6(Hook):
 class Remus100(Plant):
     kind: ClassVar[str] = "remus100"
     coords: ClassVar[tuple[str, ...]] = ("x", "y", "z", "phi", "theta", "psi")
+    units: ClassVar[tuple[str, ...]] = ("m", "m", "m", "rad", "rad", "rad")
+    effort_units: ClassVar[tuple[str, ...]] = ("N", "N", "N", "N m", "N m", "N m")
     joints: ClassVar[tuple[str, ...]] = ("x", "y", "z", "phi", "theta", "psi")
     actuators: ClassVar[tuple[str, ...]] = ("Fx", "Fy", "Fz", "Mphi", "Mtheta", "Mpsi")
     Params: ClassVar[type[PlantParams]] = AuvParams

@@ -103,6 +103,8 @@ def friction(qd: np.ndarray, p: ArmParams) -> np.ndarray:
 class TwoLinkArm(Plant):
     kind: ClassVar[str] = "two_link_arm"
     coords: ClassVar[tuple[str, ...]] = ("q1", "q2")
+    units: ClassVar[tuple[str, ...]] = ("rad", "rad")
+    effort_units: ClassVar[tuple[str, ...]] = ("N m", "N m")
     joints: ClassVar[tuple[str, ...]] = ("q1", "q2")
     actuators: ClassVar[tuple[str, ...]] = ("u1", "u2")
     Params: ClassVar[type[PlantParams]] = ArmParams

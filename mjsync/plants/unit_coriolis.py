@@ -75,6 +75,8 @@ class KappaTerms(Hook):
 class UnitCoriolis(Plant):
     kind: ClassVar[str] = "unit_coriolis"
     coords: ClassVar[tuple[str, ...]] = ("x1", "x2")
+    units: ClassVar[tuple[str, ...]] = ("", "")  # the seed gives none
+    effort_units: ClassVar[tuple[str, ...]] = ("", "")
     joints: ClassVar[tuple[str, ...]] = ("x1", "x2")
     actuators: ClassVar[tuple[str, ...]] = ("u1", "u2")
     Params: ClassVar[type[PlantParams]] = UnitCoriolisParams
