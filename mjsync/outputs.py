@@ -90,19 +90,18 @@ def write_recording(path: Path, runner: Runner, result: Result) -> None:
         xpos, xquat = poses(gm, fr.q_leaders[:, k], qadr)
         ghosts.append(record.GhostTrack(name=name, model=gm, xpos=xpos, xquat=xquat))
     xpos, xquat = poses(world.model, fr.qpos)
-    k = slice(None, None, runner.loaded.spec.record.every)
+    every = runner.loaded.spec.record.series_every(runner.dt_control)
+    k = slice(None, None, every)
     vehicles: dict[str, Any] = {}
     if world.plant.shared_frame:
         vehicles = _vehicle_layers(runner, result, xpos)
-        vehicles["extra_series"] = _effort_norms(
-            world.plant, result, runner.loaded.spec.record.every
-        )
+        vehicles["extra_series"] = _effort_norms(world.plant, result, every)
     if result.reference is not None:  # a containment law: Result.error is q* - q
         vehicles["error_label"] = "containment error (q* - q)"
     if result.tau is not None:
         vehicles["extra_series"] = {
             **vehicles.get("extra_series", {}),
-            **_delay_series(result, runner.loaded.spec.record.every),
+            **_delay_series(result, every),
         }
         if not world.plant.shared_frame:
             vehicles["extra_label"] = "channel delays tau and estimates tau_hat (s)"

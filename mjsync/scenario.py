@@ -281,6 +281,16 @@ class RecordSpec(Strict):
     every: int = Field(
         1, ge=1, description="trajectory.npz and the recording's series keep every k-th step"
     )
+    series_rate_hz: float | None = Field(
+        None, gt=0, allow_inf_nan=False, description="samples per second of the recording's series"
+    )
+
+    def series_every(self, dt_control: float) -> int:
+        """The recording's series keep every k-th control step: `every`, or fewer steps for
+        `series_rate_hz` (never more than one per control step)."""
+        if self.series_rate_hz is None:
+            return self.every
+        return max(self.every, round(1.0 / (self.series_rate_hz * dt_control)))
 
 
 class DivergenceSpec(Strict):

@@ -395,3 +395,15 @@ def test_series_and_views_carry_symbols_and_units(small, tmp_path) -> None:
 
     views = names(record.blueprint(with_units).root_container)
     assert "tracking error e (rad)" in views and "control effort u (N m)" in views
+
+
+def test_series_rate_thins_the_recordings_series_only(variant, tmp_path) -> None:
+    from mjsync.cli import main
+    from tests.conftest import SHORT
+
+    out = tmp_path / "thin"
+    p = variant({**SHORT, "record": {"series_rate_hz": 100}})
+    assert main(["run", str(p), "--out", str(out)]) == 0
+    chunks = _chunks(out / "recording.rrd")
+    assert _rows_on(chunks, "/plots/error/f1/q1", "sim_time") == 100  # 1 s at 100 Hz
+    assert len(np.load(out / "trajectory.npz")["t"]) == 1000  # every 1 ms control step
