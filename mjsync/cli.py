@@ -7,6 +7,7 @@ stderr naming the file, the key path and the reason; no traceback).
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import os
 import subprocess
@@ -17,6 +18,7 @@ from typing import Any
 
 from mjsync import __version__
 from mjsync.job import RunReport, run
+from mjsync.outputs import json_safe
 from mjsync.paths import resolve_scenario
 from mjsync.scenario import Loaded, ScenarioError, load
 
@@ -114,6 +116,49 @@ def cmd_validate(args: argparse.Namespace) -> int:
             f"{loaded.file}: ok ({s.name}: {len(loaded.followers)} x {s.plant.kind}, "
             f"controller {s.controller.type}, {len(s.checks)} checks)"
         )
+    return EXIT_OK
+
+
+def cmd_analyze(args: argparse.Namespace) -> int:
+    """Facts checkable from the file alone (mjsync.analyze.facts): one JSON object with --json,
+    else a line each; Algorithm 5.1's progress on stderr."""
+    from mjsync.analyze.facts import analyze
+
+    (loaded,) = _load_all([args.scenario], None)
+
+    def progress(v: int, p_up: float, radius: float, spacing: float) -> None:
+        print(f"  Algorithm 5.1: mesh of {v} points per edge, p_up {p_up:.4g}, ball radius "
+              f"{radius:.3g} against spacing {spacing:.3g}", file=sys.stderr)  # fmt: skip
+
+    out = analyze(loaded, zeta_min=args.zeta_min, cap=args.cap, progress=progress)
+    if args.json:
+        print(json.dumps(json_safe(out)))
+        return EXIT_OK
+    g = out["graph"]
+    print(f"{loaded.file}: {g['followers']} followers, {g['edges']} directed edges "
+          f"({'directed' if g['directed'] else 'undirected'} graph), pinned: "
+          f"{', '.join(g['pinned']) or 'none'}")  # fmt: skip
+    print(f"  strongly connected: {g['strongly_connected']}; max Re eig(-L_F - B) = "
+          f"{g['max_real_eig_minus_L_minus_B']:.4g}")  # fmt: skip
+    for a in ("2_5", "3_5", "5_1"):
+        fact = g[f"assumption_{a}"]
+        why = f" ({fact['why']})" if "why" in fact else ""
+        print(f"  Assumption {a.replace('_', '.')}: {'holds' if fact['holds'] else 'fails'}{why}")
+    if "cale" in out:
+        print(f"  Sec. 5.5: {out['cale']}")
+        return EXIT_OK
+    alg = out["p_up_algorithm_5_1"]
+    alg_text = alg.get("error") or (
+        f"{alg['p_up']:.4g} at {alg['v']} points per edge"
+        + ("" if alg["converged"] else f" (not converged: stopped at the cap of {args.cap:,})")
+    )
+    print(f"  Sec. 5.5, reputations in [{out['zeta_min']:g}, 1] through (5-7):")
+    print(f"    p_low {out['p_low']:.4g} (numerical), {out['p_low_frobenius']:.4g} (Frobenius)")
+    print(f"    p_up  {out['p_up']:.4g} (numerical); Algorithm 5.1: {alg_text}")
+    if "dwell_time_s" in out:
+        d = out["dwell_time_s"]
+        print(f"    dwell time {d['whole']:.3g} s with psi = min(lambda, k/4); "
+              f"{d['half']:.3g} s with psi = min(lambda, k/4) / 2")  # fmt: skip
     return EXIT_OK
 
 
@@ -281,6 +326,16 @@ def parser() -> argparse.ArgumentParser:
     v = sub.add_parser("validate", help="validate scenario files without running them")
     v.add_argument("scenarios", nargs="+")
     v.set_defaults(fn=cmd_validate)
+    an = sub.add_parser(
+        "analyze", help="graph facts, the laws' assumptions and Sec. 5.5's bounds, from the file"
+    )
+    an.add_argument("scenario", help="scenario YAML, or the name of a packaged scenario")
+    an.add_argument("--json", action="store_true", help="one JSON object on stdout")
+    an.add_argument("--zeta-min", type=float, default=0.2,
+                    help="least reputation assumed (the seed's 0.2)")  # fmt: skip
+    an.add_argument("--cap", type=_positive, default=300_000,
+                    help="Algorithm 5.1 stops before a mesh of more networks")  # fmt: skip
+    an.set_defaults(fn=cmd_analyze)
     w = sub.add_parser("view", help="open a recording in the Rerun viewer")
     w.add_argument("recordings", nargs="+", help="one .rrd, or several to compare side by side")
     w.add_argument("--web", action="store_true", help="serve the web viewer instead")

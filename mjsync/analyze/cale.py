@@ -87,13 +87,18 @@ class Extremes:
 
 
 def numeric_bounds(
-    mask: np.ndarray, b: np.ndarray, zeta_min: float, levels: int = 3, starts: int = 4
-) -> Extremes:
+    mask: np.ndarray, b: np.ndarray, zeta_min: float, levels: int = 3, starts: int = 4,
+    max_points: int = 60_000,
+) -> Extremes:  # fmt: skip
     """inf lambda_min(P) and sup lambda_max(P) over zeta_ij in [zeta_min, 1] through (5-7):
-    every point of a grid of `levels` per edge, then L-BFGS-B from the `starts` best."""
+    every point of a grid of `levels` per edge (or, past `max_points`, that many seeded random
+    points of the box), then L-BFGS-B from the `starts` best."""
     E = int(mask.sum())
-    axis = np.linspace(zeta_min, 1.0, levels)
-    grid = np.array(list(itertools.product(axis, repeat=E)))
+    if levels**E <= max_points:
+        axis = np.linspace(zeta_min, 1.0, levels)
+        grid = np.array(list(itertools.product(axis, repeat=E)))
+    else:
+        grid = np.random.default_rng(0).uniform(zeta_min, 1.0, (max_points, E))
     lo, hi = _eig_ends(grid, mask, b)
     bounds = [(zeta_min, 1.0)] * E
 
