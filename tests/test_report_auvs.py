@@ -15,9 +15,11 @@ from mjsync.scenario import load
 
 def test_report_files_and_numbers(tmp_path) -> None:
     out = tmp_path / "reports"
-    buf = io.StringIO()
-    with contextlib.redirect_stdout(buf):
+    buf, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(buf), contextlib.redirect_stderr(err):
         assert cli.main(["report", "auvs", "--out", str(out)]) == 0
+    # progress while it runs, on stderr (stdout is the summary)
+    assert err.getvalue() == f"  running {auvs.SCENARIO} (100 s simulated)\n", err.getvalue()
     for f in ("auvs.md", "auvs/fig3-2.png", "auvs/fig3-3.png", "auvs/fig3-4.png"):
         assert (out / f).is_file() and (out / f).stat().st_size > 1_000, f
         assert str(out / f) in buf.getvalue()

@@ -18,10 +18,33 @@ modules are imported only when their chapter is built (matplotlib stays out of o
 from __future__ import annotations
 
 import importlib
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from mjsync.names import unknown
+
+
+def say(text: str) -> None:
+    """A progress line on stderr while a report runs (its stdout is the summary)."""
+    print(f"  {text}", file=sys.stderr, flush=True)
+
+
+def run_scenario(loaded: Any) -> Any:
+    """`mjsync.job.run` of a loaded scenario (no files, no recording), announced."""
+    from mjsync.job import run
+
+    say(f"running {loaded.spec.name} ({loaded.spec.time.duration:g} s simulated)")
+    return run(loaded, None, record=False)
+
+
+def run_packaged(name: str) -> Any:
+    """run_scenario of the packaged scenario `name`."""
+    from mjsync.paths import scenarios_dir
+    from mjsync.scenario import load
+
+    return run_scenario(load(scenarios_dir() / f"{name}.yaml"))
 
 
 @dataclass(frozen=True)

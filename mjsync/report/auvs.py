@@ -9,12 +9,10 @@ import numpy as np
 
 from mjsync import __version__
 from mjsync import metrics as met
-from mjsync.job import RunReport, run
-from mjsync.paths import scenarios_dir
-from mjsync.report import Built
+from mjsync.job import RunReport
+from mjsync.report import Built, run_packaged
 from mjsync.report.plots import Panel, panel_figure
 from mjsync.report.text import fmt, git_commit, md_table, shown
-from mjsync.scenario import load
 
 SCENARIO = "ch3_containment_auvs"
 MARKS = (0.0, 25.0, 50.0, 75.0, 100.0)  # s, labelled instants of Figs. 3-2 and 3-3
@@ -79,7 +77,7 @@ def fig_3_4(rep: RunReport, path: Path) -> Path:
 
 def build(out: Path, sweeps: Path) -> Built:
     """Run the scenario, write `out/auvs.md` and `out/auvs/fig3-{2,3,4}.png`."""
-    rep = run(load(scenarios_dir() / f"{SCENARIO}.yaml"), None, record=False)
+    rep = run_packaged(SCENARIO)
     folder = out / "auvs"
     figs = [
         _view(rep, folder / "fig3-2.png", (0, 1), "Fig. 3-2 (ours): top view, x and y"),

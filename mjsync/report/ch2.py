@@ -20,9 +20,9 @@ import numpy as np
 
 from mjsync import __version__
 from mjsync import metrics as met
-from mjsync.job import RunReport, run
+from mjsync.job import RunReport
 from mjsync.paths import scenarios_dir
-from mjsync.report import Built
+from mjsync.report import Built, run_scenario
 from mjsync.report import analysis as an
 from mjsync.report.plots import Panel, panel_figure
 from mjsync.report.sweeps import SweepStatus, describe, gains_match, read_sweep_status
@@ -93,7 +93,7 @@ def run_method(method: Method, path: Path | None = None) -> MethodRun:
     """Load the method's scenario (`scenario_path` unless given) and run it (no files, no
     recording)."""
     loaded = load(path or scenario_path(method))
-    return MethodRun(method, loaded, run(loaded, out=None, record=False))
+    return MethodRun(method, loaded, run_scenario(loaded))
 
 
 def is_tuned(r: MethodRun) -> bool:

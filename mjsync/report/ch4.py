@@ -22,9 +22,9 @@ import yaml
 
 from mjsync import __version__
 from mjsync import metrics as met
-from mjsync.job import RunReport, run
+from mjsync.job import RunReport
 from mjsync.paths import scenarios_dir
-from mjsync.report import Built
+from mjsync.report import Built, run_packaged, say
 from mjsync.report.plots import Panel, panel_figure
 from mjsync.report.text import fmt, git_commit, md_table
 from mjsync.runner import Runner
@@ -46,7 +46,7 @@ BOUNDARY_KS = np.round(np.arange(3.0, 5.0 + 1e-9, 0.01), 2)
 
 
 def _run(name: str) -> RunReport:
-    return run(load(scenarios_dir() / f"{name}.yaml"), None, record=False)
+    return run_packaged(name)
 
 
 # ------------------------------------------------------------------ grids and refinements
@@ -127,6 +127,7 @@ def small_signal_growth(ks: np.ndarray, lam: float = 15.0) -> np.ndarray:
         loaded = load(p)
     model = type(next(iter(loaded.gains.values())))
     out = np.zeros(len(ks))
+    say(f"small-signal test of (b) at {len(ks)} gains k, 32 lanes at a time")
     for lo in range(0, len(ks), 32):
         part = ks[lo : lo + 32]
         lanes = [
@@ -151,6 +152,7 @@ def kappa_scan(kappas: np.ndarray = KAPPA_SCAN) -> dict[str, np.ndarray]:
     model = type(next(iter(loaded.gains.values())))
     out = {}
     for rule in ("uniform", "per_channel"):
+        say(f"scan of kappa1 for (c), {rule} rule: {len(kappas)} runs, 32 lanes at a time")
         J = np.full(len(kappas), np.nan)
         for lo in range(0, len(kappas), 32):
             part = kappas[lo : lo + 32]

@@ -16,13 +16,11 @@ import numpy as np
 
 from mjsync import __version__
 from mjsync import metrics as met
-from mjsync.job import RunReport, run
-from mjsync.paths import scenarios_dir
-from mjsync.report import Built
+from mjsync.job import RunReport
+from mjsync.report import Built, run_packaged
 from mjsync.report import analysis as an
 from mjsync.report.plots import Panel, panel_figure
 from mjsync.report.text import fmt, git_commit, md_table, shown
-from mjsync.scenario import load
 from mjsync.world import World
 
 SCENARIO = "ch2_formation_ships"
@@ -50,7 +48,7 @@ ROWS = (
 
 
 def _run(name: str) -> RunReport:
-    return run(load(scenarios_dir() / f"{name}.yaml"), None, record=False)
+    return run_packaged(name)
 
 
 def settling(rep: RunReport) -> float:
