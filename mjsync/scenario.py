@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 import re
 import types
+import typing
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -320,14 +321,17 @@ class Scenario(Strict):
     divergence: DivergenceSpec = Field(default_factory=DivergenceSpec)
 
 
-def _subclasses(cls: type) -> set[str]:
-    out = set()
+def _model_classes(cls: type) -> dict[str, type]:
+    """Every subclass of `cls` defined so far, by name (the first of a name wins)."""
+    out: dict[str, type] = {}
     for sub in cls.__subclasses__():
-        out |= {sub.__name__} | _subclasses(sub)
+        out.setdefault(sub.__name__, sub)
+        for name, c in _model_classes(sub).items():
+            out.setdefault(name, c)
     return out
 
 
-_MODEL_NAMES = frozenset(_subclasses(BaseModel))
+_MODEL_NAMES = frozenset(_model_classes(BaseModel))
 
 
 @dataclass(frozen=True)
@@ -457,19 +461,8 @@ def _untagged(loc: tuple[Any, ...]) -> tuple[Any, ...]:
     )  # fmt: skip
 
 
-def _model_classes(cls: type) -> dict[str, type]:
-    out: dict[str, type] = {}
-    for sub in cls.__subclasses__():
-        out.setdefault(sub.__name__, sub)
-        for name, c in _model_classes(sub).items():
-            out.setdefault(name, c)
-    return out
-
-
 def members(tp: Any) -> list[Any]:
     """The types a field's annotation may hold: unions and Annotated opened."""
-    import typing
-
     origin = typing.get_origin(tp)
     if origin is typing.Annotated:
         return members(typing.get_args(tp)[0])
@@ -481,8 +474,6 @@ def members(tp: Any) -> list[Any]:
 def _fields_at(model: type, loc: tuple[Any, ...], classes: dict[str, type]) -> list[str]:
     """The keys a mapping at `loc` (a validation error's location) may hold, best effort;
     `classes` the models by name (a union's branch in the location names its model)."""
-    import typing
-
     current: list[Any] = [model]
     for part in loc:
         if _branch(part):  # a union member's label: what follows is inside that member
