@@ -424,6 +424,13 @@ class Runner:
     def _hooks_of(self, stage: str) -> list[Hook]:
         return [h for h in self.hooks if h.stage == stage]
 
+    def sensing_rows(self, k0: int, k1: int) -> np.ndarray:
+        """(k1 - k0, E): 1 where follower edge e is sensed at control step k0 + row; (0, E) for
+        a law that does not sense."""
+        if not self.law.senses:
+            return np.zeros((0, self.E))
+        return sensing.table(self.sensing_events, k0, k1, self.E)
+
     def _sensed_until(self, k: int) -> np.ndarray | None:
         """(K, 3) [t, receiver, sender] of the sensing events before control step k."""
         if not self.law.senses:
@@ -488,10 +495,10 @@ class Runner:
         with _compiled_calls():
             K.sense(self._sim, self._net.X, self.m)
             if self.law.senses:
-                rows = sensing.table(self.sensing_events, k, k + 1, self.E)[0]
                 net = self._net
                 K.sense_neighbours(net.X, net.inbox, net.inbox_t, net.inbox.shape[1] - self.E,
-                                   rows, net.eoff, net.senders, t, self.m)  # fmt: skip
+                                   self.sensing_rows(k, k + 1)[0], net.eoff, net.senders, t,
+                                   self.m)  # fmt: skip
             loc = self.localization_rows(np.array([t]))
             if len(loc):
                 K.localize(self._net.X, loc[0], self.m)
@@ -537,12 +544,6 @@ class Runner:
             lead = self.leader_rows(t, lead_buf[: k1 - k0])
             return lead, self._hooks(k0, k1), self.localization_rows(t)
 
-        def sensed(k0: int, k1: int) -> np.ndarray:
-            """(k1 - k0, E) the follower edges sensed at steps k0..k1-1; (0, E) without."""
-            if not self.law.senses:
-                return np.zeros((0, self.E))
-            return sensing.table(self.sensing_events, k0, k1, self.E)
-
         def first_failing(k0: int, k1: int) -> int:
             """The first step of k0..k1-1 whose tables fail (they do for k0..k1-1)."""
             lo, hi = k0, k1  # tables of lo..mid-1 fine or not: bisect on the end
@@ -565,7 +566,7 @@ class Runner:
             hooks = self._hooks(k0, k1) if hooks is None else hooks
             loc = self.localization_rows(np.zeros(0)) if loc is None else loc
             args = (k0, k1, timing, self._sim, self._net, self._law, self._chans(k0, k1),
-                    hooks, rec, lead, loc, sensed(k0, k1))  # fmt: skip
+                    hooks, rec, lead, loc, self.sensing_rows(k0, k1))  # fmt: skip
             if not compiled:
                 out = K.run_chunk(*args)
                 sig = tuple(K.run_chunk.typeof_pyval(a) for a in args)
