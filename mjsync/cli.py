@@ -74,9 +74,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         print(f"  view:  mjsync view {rrd}")
     if rep.result.interrupted is not None:
         return EXIT_INTERRUPTED
-    if rep.failed:
-        why = rep.result.failed or rep.result.divergence
-        print(f"error: {loaded.file}: {why}", file=sys.stderr)
+    if rep.failure is not None:
+        print(f"error: {loaded.file}: {rep.failure}", file=sys.stderr)
         return EXIT_RUN_FAILED
     return EXIT_OK if rep.passed else EXIT_FAIL
 
@@ -92,9 +91,8 @@ def cmd_check(args: argparse.Namespace) -> int:
             return EXIT_INTERRUPTED
         if not loaded.spec.checks:
             print(f"  note: {loaded.file} has no checks")
-        if rep.failed:
-            why = rep.result.failed or rep.result.divergence
-            failed.append(f"{loaded.file}: {why}")
+        if rep.failure is not None:
+            failed.append(f"{loaded.file}: {rep.failure}")
             code = EXIT_RUN_FAILED
         bad = [
             f"{loaded.file}: check {c.name} = {_fmt(c.value)} violates {c.bound}"

@@ -36,6 +36,13 @@ class RunReport:
         return (self.diverged and not self.expects_divergence) or self.result.failed is not None
 
     @property
+    def failure(self) -> str | None:
+        """Why the run failed (its run-time failure, else its divergence), when it did."""
+        if not self.failed:
+            return None
+        return self.result.failed or str(self.result.divergence)
+
+    @property
     def passed(self) -> bool:
         return not self.failed and all(c.passed for c in self.checks)
 
