@@ -17,6 +17,9 @@ Cases (us per control step; for lanes, per lane):
     ch4_delay_arms_c        4 arms, jittered delays on 9 links (Table 4-2), the delayed PD law
                             with its echo rows, B = 1, the scenario's 20 s
     ch4_delay_arms_c@32     the same, B = 32 lanes (a Table 4-3 grid sweep's batch)
+    ch5_reputation          4 Chapter 5 agents (kappa terms as a hook at every physics step),
+                            corrupted broadcasts, 20 Hz sensing, the trust and reputation law
+                            with its edge trace, B = 1, the scenario's 180 s
 
 `bare_us` is a Python loop of `mujoco.mj_step` on the same compiled model (same integrator and
 time step) from the scenario's initial state, `loop_us` mjsync's whole loop (chunks, tables of
@@ -123,7 +126,7 @@ def build_times(make, repeats: int) -> dict:
 CASES = ("ch2_sync_rise", "ch2_sync_rise+record", "ch2_sync_rise@32",
          "scale_ring_arms_256", "scale_ring_arms_1024", "ch2_formation_ships",
          "scale_formation_ships_32", "ch3_containment_auvs", "ch4_delay_arms_c",
-         "ch4_delay_arms_c@32")  # fmt: skip
+         "ch4_delay_arms_c@32", "ch5_reputation")  # fmt: skip
 
 
 def main() -> None:
@@ -146,7 +149,7 @@ def main() -> None:
         elif name == "scale_ring_arms_1024":
             rec = case(name, with_duration(ring(1024), 2.0), 1, False, args.repeats)
             rec.update(build_times(lambda: ring(1024), args.repeats))
-        elif name in ("ch2_formation_ships", "scale_formation_ships_32"):
+        elif name in ("ch2_formation_ships", "scale_formation_ships_32", "ch5_reputation"):
             rec = case(name, load(resolve_scenario(name)), 1, False, args.repeats)
         elif name == "ch3_containment_auvs":
             rec = case(name, with_duration(load(resolve_scenario(name)), 20.0), 1, False,

@@ -56,6 +56,10 @@ def print_report(rep: RunReport) -> None:
         print(f"  FAILED: {r.failed}")
     if r.interrupted is not None:
         print(f"  INTERRUPTED: {r.interrupted} (the outputs hold the run up to then)")
+    if r.graph_checks:  # where the law's weights broke Assumption 5.1
+        n = len(r.graph_checks) - 1
+        more = f" (and at {n} later weight change{'s' * (n > 1)})" if n else ""
+        print(f"  GRAPH: {r.graph_checks[0]}{more}")
     for c in rep.checks:
         print(f"  {'PASS' if c.passed else 'FAIL'} {c.name} = {_fmt(c.value)} (bound {c.bound})")
     sim = r.steps * ts.dt
@@ -157,6 +161,11 @@ def cmd_analyze(args: argparse.Namespace) -> int:
         d = out["dwell_time_s"]
         print(f"    dwell time {d['whole']:.3g} s with psi = min(lambda, k/4); "
               f"{d['half']:.3g} s with psi = min(lambda, k/4) / 2")  # fmt: skip
+    if "scenario_dwell_time_s" in out:
+        meets = out["scenario_dwell_time_meets"]
+        verdict = "; ".join(f"{'meets' if ok else 'below'} the {r} reading" for r, ok in
+                            meets.items())  # fmt: skip
+        print(f"    the scenario's dwell time {out['scenario_dwell_time_s']:g} s: {verdict}")
     return EXIT_OK
 
 

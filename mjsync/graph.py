@@ -229,6 +229,30 @@ class Graph:
                     "has no pin (Assumption 3.5)"
                 )
 
+    def check_assumption_5_1(self, a: np.ndarray | None = None) -> None:
+        """Raise GraphError unless the follower graph of the edges with a_ij > 0 (`a` (E,), the
+        graph's own weights when None) is strongly connected and a follower is pinned (the
+        seed's Assumption 5.1). The error names the strongly connected components and the
+        followers no leader reaches."""
+        w = self.a if a is None else np.asarray(a)
+        on = w > 0
+        g = nx.DiGraph()
+        g.add_nodes_from(range(self.n))
+        g.add_edges_from(zip(self.senders[on].tolist(), self.receivers[on].tolist(), strict=True))
+        if not len(self.b):
+            raise GraphError("no follower is pinned to a leader (Assumption 5.1)")
+        if self.n and not nx.is_strongly_connected(g):
+            comps = sorted(sorted(c) for c in nx.strongly_connected_components(g))
+            pinned = self.pin_receivers.tolist()
+            reached = set().union(*(nx.descendants(g, r) | {r} for r in pinned))
+            lost = [self.followers[k] for k in range(self.n) if k not in reached]
+            tail = f"; no leader reaches {', '.join(lost)}" if lost else "; a leader reaches all"
+            raise GraphError(
+                "follower graph is not strongly connected: components "
+                f"{_show([[self.followers[k] for k in c] for c in comps])}{tail} "
+                "(Assumption 5.1)"
+            )
+
 
 def _show(comps: list[list[str]], limit: int = 4) -> str:
     def one(c: list[str]) -> str:

@@ -69,7 +69,7 @@ class RunReport:
             "sim_time_s": r.steps * self.loaded.spec.time.dt,
             "checks": [c.as_dict() for c in self.checks],
             "passed": self.passed,
-        }
+        } | ({"graph_checks": r.graph_checks} if r.edge_trace is not None else {})
 
 
 def run(loaded: Loaded, out: Path | None, record: bool = True) -> RunReport:

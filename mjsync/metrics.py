@@ -262,6 +262,12 @@ def _within(v: float, lo: float | None, hi: float | None) -> bool:
 
 def evaluate(check: CheckSpec, values: Mapping[str, object]) -> CheckResult:
     v = values[check.metric]
+    name = check.metric
+    if check.relative_to is not None:
+        den = float(values[check.relative_to])  # type: ignore[arg-type]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            v = float(np.float64(v) / den)  # type: ignore[arg-type]
+        name = f"{check.metric} / {check.relative_to}"
     vec = list(v) if isinstance(v, list) else [v]
 
     def per(b: float | list[float] | None) -> list[float | None]:
@@ -276,4 +282,4 @@ def evaluate(check: CheckSpec, values: Mapping[str, object]) -> CheckResult:
         parts.append(f">= {check.min}")
     if check.max is not None:
         parts.append(f"<= {check.max}")
-    return CheckResult(check.metric, v, " and ".join(parts), passed)
+    return CheckResult(name, v, " and ".join(parts), passed)

@@ -105,6 +105,10 @@ def write_recording(path: Path, runner: Runner, result: Result) -> None:
         }
         if not world.plant.shared_frame:
             vehicles["extra_label"] = "channel delays tau and estimates tau_hat (s)"
+    if result.edge_trace is not None:
+        layers = _trust_layers(runner, result, every)
+        layers["extra_series"] |= vehicles.get("extra_series", {})
+        vehicles |= layers
     rec_in = record.RecordingInput(
         name=recording_name(runner.loaded, path),
         model=world.model,
@@ -126,6 +130,51 @@ def write_recording(path: Path, runner: Runner, result: Result) -> None:
         **vehicles,
     )
     record.write_recording(path, rec_in)
+
+
+TRUST_VIEWS = [
+    ("trust/sigma", "trust sigma_ij (5-5)"),
+    ("trust/zeta", "reputation zeta_ij (5-6)"),
+    ("trust/a", "edge weights a_ij (5-7)"),
+    ("sensing", "sensing: the follower i sensed (number j of f_j)"),
+    ("broadcast_error", "broadcast error ||x_hat_i - x_i||"),
+]
+FAULTY = 10.0  # an agent is marked when its largest broadcast error is this many times the median
+
+
+def _trust_layers(runner: Runner, result: Result, every: int) -> dict[str, Any]:
+    """Chapter 5's layers: trust, reputation and weight of every follower edge j -> i
+    (plots/trust/{sigma, zeta, a}/<i>_of_<j>: sigma_ij, zeta_ij, a_ij), each follower's sensing
+    events as points (plots/sensing/<i>: the number of the follower sensed), the agents'
+    broadcast errors, and the faulty agent marked (its largest broadcast error FAULTY times the
+    median agent's)."""
+    assert result.edge_trace is not None
+    g = runner.loaded.graph
+    series: dict[str, np.ndarray] = {}
+    for name, arr in result.edge_trace.items():
+        for e, (j, i) in enumerate(zip(g.senders, g.receivers, strict=True)):
+            series[f"trust/{name}/{g.followers[i]}_of_{g.followers[j]}"] = arr[:, e]
+    events = {}
+    if result.sensing is not None:
+        for i, name in enumerate(result.agents):
+            ev = result.sensing[result.sensing[:, 1] == i]
+            events[f"sensing/{name}"] = (ev[:, 0], ev[:, 2] + 1.0)
+    marked = {}
+    loc = runner.localization_rows(result.t[::every])
+    if len(loc):
+        err = np.linalg.norm(loc[..., : runner.m], axis=2)  # (T', N)
+        for i, name in enumerate(result.agents):
+            series[f"broadcast_error/{name}"] = err[:, i]
+        peak = err.max(axis=0)
+        for i in np.flatnonzero(peak > FAULTY * max(float(np.median(peak)), 1e-12)):
+            marked[result.agents[i]] = f"(faulty: broadcast error up to {peak[i]:.3g})"
+    return {
+        "extra_series": series,
+        "extra_views": TRUST_VIEWS,
+        "extra_label": "trust and reputation",
+        "events": events,
+        "marked": marked,
+    }
 
 
 def _delay_series(result: Result, every: int) -> dict[str, np.ndarray]:

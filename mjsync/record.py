@@ -20,11 +20,13 @@ Layout of the recording (timeline ``sim_time``, a duration in seconds):
   lines from each leader marker to its pinned followers.
 * ``plots/error/<agent>/<coord>``, ``plots/effort/<agent>/<coord>`` -- ``Scalars`` columns,
   one entity per coordinate (the entity paths name agent and coordinate), styled once with a
-  static ``SeriesLines``; ``extra_series`` entries go under ``plots/<path>``.
+  static ``SeriesLines``; ``extra_series`` entries go under ``plots/<path>``, ``events`` (series
+  of isolated events, e.g. sensing) too, on their own times, drawn as ``SeriesPoints``.
 
 The default blueprint (sent into the file) puts a 3D view whose eye frames the bounding box
 of every agent over all frames next to two time-series views (tracking error, control effort),
-plus a third ("other series") when ``extra_series`` is not empty.
+plus a third ("other series") when ``extra_series`` is not empty, or one tab per
+``extra_views`` entry.
 
 Geometry: a small hand-written mapping from the arrays, not ``rerun-loader-mjcf``. Measured here
 (4 two-link arms + one ghost, F=500 frames, rerun-sdk 0.41.0, mujoco 4.0.1, geometry and poses
@@ -95,6 +97,7 @@ _PALETTE: tuple[tuple[int, int, int], ...] = (
 _GHOST_RGB: tuple[tuple[int, int, int], ...] = ((255, 200, 0), (0, 220, 180), (255, 90, 200))
 _EDGE_RGBA = (90, 90, 90, 255)
 _PIN_RGBA = (230, 160, 0, 255)
+_MARK_RGB = (230, 0, 0)  # a marked (faulty) agent's label
 _LEADER_MARKER_LIFT = 0.3  # metres above the ghost's base (or the pinned followers' bases)
 
 # Framing of the 3D view: Rerun's default vertical field of view of the eye (55 degrees), the
@@ -148,6 +151,12 @@ class RecordingInput:
     leader_paths: dict[str, np.ndarray] = field(default_factory=dict)
     error_label: str = "tracking error"  # the error view's title ("formation error")
     extra_label: str = "other series"  # the extra series' view title
+    # views of parts of extra_series instead of one: (path under plots/, title), shown as tabs
+    extra_views: list[tuple[str, str]] = field(default_factory=list)
+    # series of isolated events, drawn as points: path under plots/ -> (times (K,), values (K,))
+    events: dict[str, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict)
+    # agents marked in the 3D view: name -> note added to its label (drawn in red)
+    marked: dict[str, str] = field(default_factory=dict)
     recording_id: str | None = None  # None: a fresh uuid4
     units: list[str] = field(default_factory=list)  # of each coordinate ("rad"), or none
     effort_units: list[str] = field(default_factory=list)  # of each effort ("N m")
@@ -486,11 +495,14 @@ def _network(static: _Batch, rec_in: RecordingInput) -> None:
     ):
         if not names:
             continue
+        marked = rec_in.marked if kind == "agents" else {}
         points = rr.Points3D(
             np.reshape(pos, (len(names), 3)),
-            radii=radius,
-            colors=[palette[i % len(palette)] for i in range(len(names))],
-            labels=names,
+            radii=[2 * radius if n in marked else radius for n in names],
+            colors=[
+                _MARK_RGB if n in marked else palette[i % len(palette)] for i, n in enumerate(names)
+            ],
+            labels=[f"{n} {marked[n]}" if n in marked else n for n in names],
             show_labels=kind == "leaders" or len(names) <= LABELS_MAX,  # else: on hover
         )
         paths = [f"world/{kind}/{_entity_part(name)}/label" for name in names]
@@ -561,23 +573,30 @@ def _units(units: Sequence[str]) -> str:
 
 
 def blueprint(rec_in: RecordingInput) -> rrb.Blueprint:
-    """Default layout: 3D view framing all agents | tracking error over control effort."""
-    plots: list[rrb.TimeSeriesView] = [
-        rrb.TimeSeriesView(
-            origin="plots/error", name=f"{rec_in.error_label} e{_units(rec_in.units)}"
-        ),
-        rrb.TimeSeriesView(
-            origin="plots/effort", name=f"control effort u{_units(rec_in.effort_units)}"
-        ),
-    ]
-    if rec_in.extra_series:
-        plots.append(
-            rrb.TimeSeriesView(
-                origin="plots",
-                contents=["+ plots/**", "- plots/error/**", "- plots/effort/**"],
-                name=rec_in.extra_label,
-            )
+    """Default layout: 3D view framing all agents | tracking error over control effort (each
+    plot's time axis spanning the whole run)."""
+    t_end = float(rec_in.t[-1]) if len(rec_in.t) else 0.0
+    whole = rrb.TimeAxis(
+        view_range=rrb.TimeRange(
+            start=rrb.TimeRangeBoundary.absolute(seconds=0.0),
+            end=rrb.TimeRangeBoundary.absolute(seconds=t_end),
         )
+    )
+
+    def view(origin: str, name: str, contents: list[str] | None = None) -> rrb.TimeSeriesView:
+        more = {} if contents is None else {"contents": contents}
+        return rrb.TimeSeriesView(origin=origin, name=name, axis_x=whole, **more)
+
+    plots: list[Any] = [
+        view("plots/error", f"{rec_in.error_label} e{_units(rec_in.units)}"),
+        view("plots/effort", f"control effort u{_units(rec_in.effort_units)}"),
+    ]
+    if rec_in.extra_views:
+        tabs = [view(f"plots/{o}", n) for o, n in rec_in.extra_views]
+        plots.append(rrb.Tabs(*tabs, name=rec_in.extra_label))
+    elif rec_in.extra_series:
+        contents = ["+ plots/**", "- plots/error/**", "- plots/effort/**"]
+        plots.append(view("plots", rec_in.extra_label, contents))
     return rrb.Blueprint(
         rrb.Horizontal(
             rrb.Spatial3DView(origin="world", name="network", eye_controls=_eye(rec_in)),
@@ -663,6 +682,18 @@ def write_recording(path: Path, rec_in: RecordingInput) -> None:
         column = pa.ListArray.from_arrays(offsets, rr.components.ScalarBatch(v).as_arrow_array())
         series.add(f"plots/{sub}", scalars, column)
     series.send(rec)
+    for sub, (times, vals) in rec_in.events.items():
+        sub = sub.strip("/")
+        ev = _Batch(
+            rr.TimeColumn(TIMELINE, duration=np.asarray(times, np.float64)).as_arrow_array()
+        )
+        ev.add(
+            f"plots/{sub}",
+            scalars,
+            rr.components.ScalarBatch(np.asarray(vals, float)).as_arrow_array(),
+        )
+        ev.send(rec)
+        static.add_row(f"plots/{sub}", rr.SeriesPoints(names=[sub], marker_sizes=[3.0]))
 
     # Body poses: one Transform3D column per body, geoms static under it.
     static.add_row("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP)

@@ -29,9 +29,10 @@ from numba import NumbaExperimentalFeatureWarning
 from mjsync import sensing
 from mjsync.channels import CHANNELS, ChannelSpec
 from mjsync.channels.echo import Echo
-from mjsync.controllers import CONTROLLERS, Gains
+from mjsync.controllers import Gains
 from mjsync.controllers.base import formation_bias, receivers
 from mjsync.expr import ExprError
+from mjsync.graph import GraphError
 from mjsync.loop import kernel as K
 from mjsync.loop.arrays import LawArgs, Net, Rec, Sim, keep_lanes
 from mjsync.loop.ffi import LaneMemory, mj_step_address
@@ -91,6 +92,12 @@ class Result:
     failed: str | None = None  # a run-time failure (an expression not finite): when and why
     interrupted: str | None = None  # Ctrl-C: when ("interrupted at t = ... s")
     sensing: np.ndarray | None = None  # (K, 3) [t, receiver, sender] of each sensing event
+    # a law's traced per-edge state (`Law.edge_trace`) and the edge weights "a", each
+    # (T', E) at the times edge_trace_t (T',), every `record.series_every` control step
+    edge_trace: dict[str, np.ndarray] | None = None
+    edge_trace_t: np.ndarray | None = None
+    # where the law changed its edge weights so that Assumption 5.1 fails: "t = ... s: why"
+    graph_checks: list[str] = field(default_factory=list)
 
     def of_agents(self, idx: Sequence[int]) -> Result:
         """The same run restricted to the agents `idx` (their arrays; leaders, times kept)."""
@@ -311,8 +318,10 @@ class Runner:
         loaded: Loaded,
         lanes: Sequence[LaneGains] | None = None,
         hooks: Sequence[Hook] = (),
+        trace: bool = True,
     ) -> None:
         self.loaded = L = loaded
+        self.trace = trace  # record the law's edge trace (`Result.edge_trace`)
         self.world = World(loaded)
         lanes = [loaded.gains] if lanes is None else list(lanes)
         if not lanes:
@@ -323,7 +332,7 @@ class Runner:
         self.N = N = len(L.followers)
         self.dt_control = tspec.dt * tspec.control_every
         self.n_ctrl = round(tspec.duration / self.dt_control)
-        self.law = CONTROLLERS[L.spec.controller.type](m)
+        self.law = L.law()
         gains = [[lane[i] for i in L.followers] for lane in lanes]
         self.datas = [self.world.data] + [copy.copy(self.world.data) for _ in range(B - 1)]
         self.memory = LaneMemory.of(self.world.model, self.datas)
@@ -532,7 +541,9 @@ class Runner:
         frames = _f64((int(frame_idx.max()) + 1 if n else 0, nq))
         steps = np.zeros(B, dtype=np.int64)
         stop = np.full((B, 4), -1, dtype=np.int64)
-        rec = Rec(T, Q, QD, U, frame_idx, frames, steps, stop, np.zeros(B, dtype=np.bool_))
+        W, trace = self._trace_arrays()
+        rec = Rec(T, Q, QD, U, frame_idx, frames, steps, stop, np.zeros(B, dtype=np.bool_), W,
+                  trace)  # fmt: skip
         timing = (L.spec.time.dt, self.dt_control, L.spec.time.control_every)
 
         compiled: list[Any] = []  # the kernel's compiled entry point, once typed
@@ -674,9 +685,40 @@ class Runner:
                 links=links,
                 tau=None if tau is None else tau[: done[b]],
                 tau_hat=None if tau_hat is None else tau_hat[: done[b]],
+                **self._traced(W, trace, int(done[b]), b),
             )
             for b in range(B)
         ]
+
+    def _trace_arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        """(W, trace) of `Rec` for the law's `edge_trace` (empty when it traces nothing)."""
+        nf = len(self.law.edge_trace)
+        if not nf or not self.trace:
+            return _f64((0, 0, 0, 0)), _i64([0, 0, 0, 0])
+        every = self.loaded.spec.record.series_every(self.dt_control)
+        off, stride = self.law.edge_trace_columns(self._law.S.shape[2])
+        rows = -(-self.n_ctrl // every)
+        return _touched((rows, self.n_lanes, self.E, nf + 1)), _i64([every, off, stride, nf])
+
+    def _traced(self, W: np.ndarray, trace: np.ndarray, done: int, b: int) -> dict[str, Any]:
+        """Result fields of lane b's edge trace: its series up to control step `done` and the
+        failures of Assumption 5.1 where its edge weights changed."""
+        every = int(trace[0])
+        if every == 0:
+            return {}
+        rows = -(-done // every)
+        t = np.arange(rows) * every * self.dt_control
+        names = (*self.law.edge_trace, "a")
+        series = {n: W[:rows, b, :, f] for f, n in enumerate(names)}
+        a = series["a"]
+        changed = np.flatnonzero(np.any(a[1:] != a[:-1], axis=1)) + 1
+        checks = []
+        for r in ([0] if rows else []) + changed.tolist():
+            try:
+                self.loaded.graph.check_assumption_5_1(a[r])
+            except GraphError as e:
+                checks.append(f"t = {t[r]:g} s: {e}")
+        return {"edge_trace": series, "edge_trace_t": t, "graph_checks": checks}
 
     def _link_delays(self, t: np.ndarray) -> tuple[list[str], Any, Any]:
         """(names "j->i", delays (T, links), estimates (T, links)) of the follower links, then

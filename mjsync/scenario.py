@@ -23,8 +23,10 @@ import numpy as np
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
+from mjsync import sensing
 from mjsync.channels import CHANNELS, AnyChannelSpec, ChannelSpec, IdealSpec
-from mjsync.controllers import CONTROLLERS, Gains
+from mjsync.controllers import CONTROLLERS, Gains, Law
+from mjsync.controllers.base import Wiring
 from mjsync.expr import ExprError, VectorExpr
 from mjsync.expr import parse as parse_expr
 from mjsync.expr.affine import affine
@@ -275,6 +277,10 @@ class CheckSpec(Strict):
     metric: str
     max: float | list[float] | None = None
     min: float | list[float] | None = None
+    relative_to: str | None = Field(
+        None, description="another metric: the bounds are on metric / relative_to (e.g. the "
+        "cost after a fault over the cost before it)"
+    )  # fmt: skip
 
 
 class RecordSpec(Strict):
@@ -359,6 +365,18 @@ class Loaded:
     @property
     def followers(self) -> tuple[str, ...]:
         return self.graph.followers
+
+    def law(self) -> Law:
+        """The scenario's control law, configured with its network's wiring."""
+        return CONTROLLERS[self.spec.controller.type](self.plant.m, wiring(self.spec, self.graph))
+
+
+def wiring(spec: Scenario, graph: Graph) -> Wiring:
+    """What the scenario's law is configured with besides its gains (`Wiring`)."""
+    ts, sn = spec.time, spec.sensing
+    dt_c = ts.dt * ts.control_every
+    period = None if sn is None else sensing.tick_steps(sn.rate_hz, dt_c) * dt_c
+    return Wiring(graph.eoff, graph.senders, dt_c, period)
 
 
 # ---------------------------------------------------------------- YAML with duplicate-key check
@@ -841,7 +859,7 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
         raise fail(where, f"the {ctl.type} controller has no formation error (offsets need rise)")
     for i in names:
         try:
-            cls(m).gain_row(gains[i])
+            cls(m, wiring(spec, graph)).gain_row(gains[i])
         except ValueError as e:
             where = f"controller.per_agent.{i}" if i in ctl.per_agent else "controller.gains"
             raise fail(where, str(e)) from None
@@ -886,6 +904,15 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
             )
         if c.max is None and c.min is None:
             raise fail(f"checks[{k}]", "a check needs a bound: max, min or both")
+        if c.relative_to is not None:
+            if c.relative_to not in known_metrics:
+                raise fail(
+                    f"checks[{k}].relative_to",
+                    unknown("metric", c.relative_to, known_metrics, f"known for {plant.kind}"),
+                )
+            bases = [instances[n].base if n in instances else n for n in (c.metric, c.relative_to)]
+            if any(b in VECTOR_METRICS for b in bases):
+                raise fail(f"checks[{k}].relative_to", "a ratio of two metrics of one number each")
         for key in ("max", "min"):
             b = getattr(c, key)
             base = instances[c.metric].base if c.metric in instances else c.metric

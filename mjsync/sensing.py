@@ -17,13 +17,18 @@ from mjsync.rng import stream
 NEVER = -1.0  # inbox_t of a sensing row not sensed yet
 
 
+def tick_steps(rate_hz: float, dt_control: float) -> int:
+    """Control steps between a sensor's ticks (ticks fall on control steps)."""
+    return max(1, round(1.0 / (rate_hz * dt_control)))
+
+
 def schedule(
     eoff: np.ndarray, names: tuple[str, ...], seed: int, rate_hz: float, probability: float,
     dt_control: float, n_steps: int,
 ) -> np.ndarray:  # fmt: skip
     """(K, 2) int64 events [control step, edge], by step then receiver: which in-edge each
     follower senses at its ticks (ticks fall on control steps: the period is a multiple)."""
-    every = round(1.0 / (rate_hz * dt_control))
+    every = tick_steps(rate_hz, dt_control)
     ticks = np.arange(0, n_steps, every)
     events = []
     for i, name in enumerate(names):

@@ -8,12 +8,14 @@ from pathlib import Path
 import pytest
 
 from mjsync.cli import main
+from mjsync.paths import scenarios_dir
 
 FIXTURE = Path(__file__).parent / "data" / "unit_coriolis_pd.yaml"
+CH5 = scenarios_dir() / "ch5_reputation.yaml"
 
 
 def test_json_of_the_chapter_5_network(capsys) -> None:
-    assert main(["analyze", str(FIXTURE), "--json", "--cap", "20000"]) == 0
+    assert main(["analyze", str(CH5), "--json", "--cap", "20000"]) == 0
     out = json.loads(capsys.readouterr().out)
     g = out["graph"]
     assert (g["followers"], g["edges"], g["directed"], g["pinned"]) == (4, 9, True, ["f1"])
@@ -27,6 +29,9 @@ def test_json_of_the_chapter_5_network(capsys) -> None:
     assert d["whole"] == pytest.approx(2.38, abs=0.01) and d["half"] == pytest.approx(
         4.76, abs=0.01
     )
+    # the scenario's tau_d = 2.4 s (the seed's) is the whole reading's, not the half's
+    assert out["scenario_dwell_time_s"] == 2.4
+    assert out["scenario_dwell_time_meets"] == {"whole": True, "half": False}
 
 
 def test_lines_and_progress(capsys) -> None:

@@ -10,6 +10,7 @@ gains per lane and per follower, fresh random states and messages every step.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from types import SimpleNamespace
 
@@ -17,9 +18,10 @@ import numpy as np
 import pytest
 
 from mjsync.controllers import CONTROLLERS
-from mjsync.controllers.base import Law, formation_bias
+from mjsync.controllers.base import Law, Wiring, formation_bias
 from mjsync.graph import Graph
 from mjsync.rng import stream
+from mjsync.sensing import NEVER
 
 STEPS = 6
 DT = 1e-3
@@ -39,6 +41,13 @@ CASES = {
     "delayed_pd": {"k": 10.0, "lam": 2.0, "kappa1": 0.7},
     # kappa2 spread over the channels by their delay estimates (Sec. 4.6)
     "delayed_pd/per_channel": {"k": 8.0, "lam": 3.0, "kappa1": 0.4, "kappa_rule": "per_channel"},
+    # agents' first updates fall on the steps (round robin from 0.098 s, 1 ms apart)
+    "reputation": {"k": 6.0, "lam": 2.0, "s": 0.7, "t_bar": 0.01, "eta_zeta": 10.0,
+                   "eta_sigma": 0.5, "dwell_time": 0.001, "first_update": 0.098},
+    "reputation/unweighted+severing": {"k": 6.0, "lam": 2.0, "s": 1.0, "t_bar": 0.01,
+                                       "eta_zeta": 5.0, "eta_sigma": 2.0,
+                                       "reputation": "unweighted", "dwell_time": 0.001,
+                                       "first_update": 0.098, "sever_below": 0.3},
     # the NN law's options: sigmoid units, the robust term, fewer hidden units in one lane
     "nn_adaptive/sigmoid+robust": {"lam": 8.0, "c": 30.0, "F": 20.0, "kappa": 0.05,
                                    "hidden": 6, "activation": "sigmoid", "k_z": 0.5,
@@ -65,11 +74,13 @@ def lane_gains(law: str, case: dict) -> list[list]:
 class Case:
     """The LAW arrays of one law on GRAPH, advanced with random inputs."""
 
-    def __init__(self, law_name: str, m: int, seed: int) -> None:
+    def __init__(self, law_name: str, m: int, seed: int, gains: dict | None = None) -> None:
         name = law_name.split("/")[0]
-        self.law: Law = CONTROLLERS[name](m)
+        self.wiring = Wiring(GRAPH.eoff, GRAPH.senders, DT, 2 * DT)
+        self.law: Law = CONTROLLERS[name](m, self.wiring)
         self.m = m
-        self.gains = lane_gains(name, CASES[law_name])
+        self.t = T0  # the time of the inputs
+        self.gains = lane_gains(name, {**CASES[law_name], **(gains or {})})
         self.G = self.law.gain_array(self.gains)
         self.env = self.law.env()
         rngs = [stream(7, "controller", i) for i in FOLLOWERS]
@@ -83,12 +94,15 @@ class Case:
         # a self-delaying law's inbox: the messages, then each edge's and each pin's echo,
         # stamped t - tau_hat (one estimate 0: a channel without delay)
         self.rows = 2 * E + P if self.law.self_delay else E
+        self.rows += E if self.law.senses else 0  # each edge's last measurement x_j - x_i
         self.inbox_t, self.lead_t = np.zeros((B, self.rows)), np.zeros((B, P))
         if self.law.self_delay:
             tau_hat = self.rng.uniform(0.005, 0.05, (1, E + P))
             tau_hat[0, 1] = 0.0
             self.inbox_t[:, :E] = T0 - 0.02
             self.inbox_t[:, E:] = T0 - tau_hat
+        if self.law.senses:
+            self.inbox_t[:, E:] = NEVER
         self.E, self.P = E, P
 
     def step_inputs(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -100,32 +114,43 @@ class Case:
         inbox[..., : 2 * m] = r.uniform(-1, 1, (B, self.rows, 2 * m))
         pub_in = r.uniform(-2, 2, (B, self.rows, self.F - 2 * m))
         lead = np.repeat(r.uniform(-1, 1, (1, self.P, 3 * m)), B, axis=0)
+        if self.law.senses:  # at the sensors' ticks (the wiring's period) some edges sensed
+            E = self.E
+            tick = round(self.t / DT) % 2 == 0
+            sensed = (r.uniform(size=(B, E)) < 0.5) & tick
+            self.inbox_t[:, E:] = np.where(sensed, self.t, self.inbox_t[:, E:])
+            inbox[:, E:, m:] = 0.0
         return X, inbox, pub_in, lead
 
-    def args(self, X, inbox, lead, S):  # the LAW arrays, env and out excluded
-        return (T0, DT, X, inbox, self.inbox_t, self.a, self.eoff, lead, self.lead_t, self.b,
-                self.poff, self.G, S)  # fmt: skip
+    def args(self, X, inbox, lead, S, a=None):  # the LAW arrays, env and out excluded
+        return (self.t, DT, X, inbox, self.inbox_t, self.a if a is None else a, self.eoff, lead,
+                self.lead_t, self.b, self.poff, self.G, S)  # fmt: skip
 
 
-def run_both(law_name: str, m: int, seed: int):
-    """Yield, per step, (inputs, kernel published/u/S, reference published/u/S)."""
-    c = Case(law_name, m, seed)
+def run_both(law_name: str, m: int, seed: int, steps: int = STEPS, gains: dict | None = None):
+    """Yield, per step, (inputs, kernel published/u/S, reference published/u/S); `gains`
+    overrides the case's."""
+    c = Case(law_name, m, seed, gains)
     law, m = c.law, c.m
     S_k, S_r = c.S0.copy(), c.S0.copy()
-    for _ in range(STEPS):
+    a_k, a_r = c.a.copy(), c.a.copy()  # a law may write its edge weights
+    for step in range(steps):
+        c.t = T0 + step * DT
         X, inbox, pub_in, lead = c.step_inputs()
         Xk = X.copy()
         pub_k_fn, ctl_k_fn = law.publish_kernel, law.control_kernel
         if pub_k_fn is not None:
-            pub_k_fn(*c.args(Xk, inbox, lead, S_k), c.env, Xk)
-        pub_r, S_r = law.reference_publish(*c.args(X, inbox, lead, S_r))
+            pub_k_fn(*c.args(Xk, inbox, lead, S_k, a_k), c.env, Xk)
+        pub_r, S_r = law.reference_publish(*c.args(X, inbox, lead, S_r, a_r))
         Xr = X.copy()
         Xr[..., 2 * m :] = pub_r
         inbox1 = inbox.copy()
         inbox1[..., 2 * m :] = pub_in
         u_k = np.zeros((B, len(FOLLOWERS), m))
-        ctl_k_fn(*c.args(Xk, inbox1, lead, S_k), c.env, u_k)
-        u_r, S_r = law.reference_control(*c.args(Xr, inbox1, lead, S_r))
+        ctl_k_fn(*c.args(Xk, inbox1, lead, S_k, a_k), c.env, u_k)
+        u_r, S_r = law.reference_control(*c.args(Xr, inbox1, lead, S_r, a_r))
+        assert np.array_equal(a_k, a_r)
+        c.a_law = a_k
         yield c, (X, inbox1, lead), (Xk[..., 2 * m :], u_k, S_k.copy()), (pub_r, u_r, S_r)
 
 
@@ -162,19 +187,24 @@ def agent_view(c: Case, X, inbox, lead, b: int, i: int) -> SimpleNamespace:
         if not echo:
             return {}
         return {"echo_q": inbox[b, row, :m], "echo_qd": inbox[b, row, m : 2 * m],
-                "tau_hat": T0 - c.inbox_t[b, row]}  # fmt: skip
+                "tau_hat": c.t - c.inbox_t[b, row]}  # fmt: skip
+
+    def sensed(e: int) -> dict:  # a sensing law's last measurement of x_j - x_i, and when
+        if not c.law.senses:
+            return {}
+        return {"sensed": inbox[b, E + e, :m], "sensed_t": c.inbox_t[b, E + e]}
 
     for e in range(c.eoff[i], c.eoff[i + 1]):
         j = FOLLOWERS[GRAPH.senders[e]]
         nb[j] = {"q": inbox[b, e, :m], "qd": inbox[b, e, m : 2 * m], "pub": inbox[b, e, 2 * m :],
-                 **own_at(E + e)}  # fmt: skip
+                 **own_at(E + e), **sensed(e)}  # fmt: skip
         a[j] = c.a[b, e]
     ld, bl = {}, {}
     for p in range(c.poff[i], c.poff[i + 1]):
         ld["L"] = {"q": lead[b, p, :m], "qd": lead[b, p, m : 2 * m], **own_at(2 * E + p)}
         bl["L"] = c.b[b, p]
     return SimpleNamespace(q=X[b, i, :m], qd=X[b, i, m : 2 * m], neighbours=nb, a=a,
-                           leaders=ld, b=bl, dt=DT)  # fmt: skip
+                           leaders=ld, b=bl, dt=DT, t=c.t)  # fmt: skip
 
 
 def consensus(ib, field: str) -> np.ndarray:
@@ -304,6 +334,61 @@ def delayed_pd_equations(g, m: int) -> Callable:
     return step
 
 
+def reputation_equations(g, m: int, p: int, n: int) -> Callable:
+    """(5-2)-(5-7) and (5-21) as vectors and dicts for follower p of n: every measurement kept
+    in a list, the trust a mean over the window, the updates on p's round-robin turns."""
+    zeta: dict[str, float] = {}
+    sigma: dict[str, float] = {}
+    seen: dict[str, list[tuple[float, float]]] = {}
+    last: dict[str, float] = {}
+    a: dict[str, float] = {}
+    done = 0
+
+    def step(ib) -> tuple[np.ndarray, np.ndarray]:
+        nonlocal done
+        for j in ib.neighbours:
+            zeta.setdefault(j, 1.0), sigma.setdefault(j, 1.0), seen.setdefault(j, [])
+            last.setdefault(j, NEVER)
+        own = np.zeros(2 * n)  # round 1: zeta_p,. and whom p hears
+        for j in ib.neighbours:
+            own[FOLLOWERS.index(j)], own[n + FOLLOWERS.index(j)] = zeta[j], 1.0
+        for j, nb in ib.neighbours.items():  # (5-5)
+            if nb["sensed_t"] > last[j]:
+                x_hat = nb["q"] - ib.q
+                gap = np.linalg.norm(nb["sensed"] - x_hat)
+                seen[j].append((nb["sensed_t"], math.exp(-g.s * gap)))
+                last[j] = nb["sensed_t"]
+            window = [v for tl, v in seen[j] if tl >= ib.t - g.t_bar]
+            sigma[j] = sum(window) / len(window) if window else 1.0
+        turn = g.first_update + p * g.dwell_time + (done - 1) * n * g.dwell_time
+        if done == 0 or ib.t >= turn - 0.5 * ib.dt:  # (5-7), Remark 5.1's severing
+            kept = {j: z for j, z in zeta.items() if not sigma[j] < g.sever_below}
+            total = sum(kept.values())
+            for j in zeta:
+                a[j] = kept[j] / total if j in kept and total > 0 else 0.0
+            done += 1
+        e, ed = np.zeros(m), np.zeros(m)  # (5-2), (5-3)
+        for j, w in a.items():
+            e += w * (ib.neighbours[j]["q"] - ib.q)
+            ed += w * (ib.neighbours[j]["qd"] - ib.qd)
+        for leader, bl in ib.b.items():
+            e += bl * (ib.leaders[leader]["q"] - ib.q)
+            ed += bl * (ib.leaders[leader]["qd"] - ib.qd)
+        dz = {}
+        for j in zeta:  # (5-6) or (5-21)
+            rec = 0.0
+            for k_, nb in ib.neighbours.items():
+                if k_ != j and nb["pub"][n + FOLLOWERS.index(j)] > 0.5:
+                    w = zeta[k_] if g.reputation == "weighted" else 1.0
+                    rec += g.eta_zeta * w * (nb["pub"][FOLLOWERS.index(j)] - zeta[j])
+            dz[j] = rec + g.eta_sigma * (sigma[j] - zeta[j])
+        for j in zeta:
+            zeta[j] += ib.dt * dz[j]
+        return own, g.k * (ed + g.lam * e)  # (5-4)
+
+    return step
+
+
 @pytest.mark.parametrize("m", [2, 3])
 @pytest.mark.parametrize("law", sorted(CASES))
 def test_law_matches_its_equations_per_agent(law: str, m: int) -> None:
@@ -322,6 +407,8 @@ def test_law_matches_its_equations_per_agent(law: str, m: int) -> None:
                         refs[b, i] = smc_equations(g, m)
                     elif name == "delayed_pd":
                         refs[b, i] = delayed_pd_equations(g, m)
+                    elif name == "reputation":
+                        refs[b, i] = reputation_equations(g, m, i, len(FOLLOWERS))
                     else:
                         hmax = c.S0.shape[2] // (m + 1 + 4 * m)
                         V = c.S0[b, i, hmax * m :].reshape(1 + 4 * m, hmax)[:, : g.hidden]
@@ -329,7 +416,7 @@ def test_law_matches_its_equations_per_agent(law: str, m: int) -> None:
                 own, u = refs[b, i](agent_view(c, X, inbox1, lead, b, i))
                 if own is not None:
                     assert np.array_equal(pub_k[b, i], own)
-                if name == "nn_adaptive":
+                if name in ("nn_adaptive", "reputation"):  # library sums (norms, means)
                     np.testing.assert_allclose(u_k[b, i], u, rtol=1e-12, atol=1e-12)
                 else:
                     assert np.array_equal(u_k[b, i], u), (b, i, u_k[b, i] - u)

@@ -33,6 +33,7 @@ LAWS = {
     "sliding_mode": scenarios_dir() / "ch2_sync_smc.yaml",
     "containment": Path(__file__).parent / "data" / "containment_arms.yaml",  # until Ch. 3's
     "delayed_pd": scenarios_dir() / "ch4_delay_arms_a.yaml",
+    "reputation": scenarios_dir() / "ch5_reputation.yaml",
 }
 
 
@@ -70,6 +71,8 @@ def test_law_reads_only_own_row_and_incoming_edges(law: str, i: int) -> None:
     if k.self_delay:  # i's own history at its estimates: the echoes of its edges and pins
         in_edges[c.E + c.eoff[i] : c.E + c.eoff[i + 1]] = True
         in_edges[2 * c.E + c.poff[i] : 2 * c.E + c.poff[i + 1]] = True
+    if k.senses:  # i's own measurements of its in-neighbours
+        in_edges[c.E + c.eoff[i] : c.E + c.eoff[i + 1]] = True
     in_pins = np.zeros(lead.shape[1], bool)
     in_pins[c.poff[i] : c.poff[i + 1]] = True
     rng = np.random.default_rng(i)
@@ -141,8 +144,9 @@ def ring_scenario(tmp_path, law: str, channel: str):
     if "extends" in raw:
         base = yaml.safe_load((LAWS[law].parent / raw.pop("extends")).read_text())
         raw = {**base, **raw}
-    arm = raw["agents"][0]["params"]
-    raw["agents"] = {"count": RING, "params": arm, "spread": {"p1": 0.1, "fd1": 0.2}}
+    params = raw["agents"][0]["params"]
+    spread = {"p1": 0.1, "fd1": 0.2} if raw["plant"]["kind"] == "two_link_arm" else {}
+    raw["agents"] = {"count": RING, "params": params, "spread": spread}
     raw["network"] = {"generator": {"kind": "ring"}, "pins": {"f1": {"L": 4.0}}}
     raw["disturbance"] = {}
     raw["comms"] = {"default": CHANNELS[channel].example().model_dump()}

@@ -13,7 +13,7 @@ from mjsync.controllers import CONTROLLERS
 from mjsync.loop.hooks import StopAt
 from mjsync.runner import Runner
 from mjsync.scenario import load
-from tests.conftest import SHORT
+from tests.conftest import SHORT, deep_update
 from tests.test_locality import LAWS
 
 FIELDS = ("t", "q", "qd", "u", "d", "q_leaders", "qd_leaders")
@@ -36,6 +36,14 @@ LANE_GAINS = {  # three lanes per law: the swept floats differ (the NN's hidden 
     "delayed_pd": [{"k": 30.0, "lam": 15.0, "kappa1": 0.71},
                    {"k": 12.0, "lam": 4.0, "kappa1": 0.3, "kappa_rule": "per_channel"},
                    {"k": 900.0, "lam": 15.0, "kappa1": 0.0}],
+    # its own Chapter 5 agents, sensing and faulty broadcasts; updates within the second
+    "reputation": [{"k": 60.0, "lam": 20.0, "s": 1.0, "t_bar": 0.5, "eta_zeta": 10.0,
+                    "eta_sigma": 0.1, "dwell_time": 0.1, "first_update": 0.3},
+                   {"k": 20.0, "lam": 5.0, "s": 2.0, "t_bar": 0.2, "eta_zeta": 3.0,
+                    "eta_sigma": 1.0, "dwell_time": 0.05, "first_update": 0.5,
+                    "reputation": "unweighted", "sever_below": 0.2},
+                   {"k": 90.0, "lam": 2.0, "s": 0.5, "t_bar": 1.0, "eta_zeta": 1.0,
+                    "eta_sigma": 5.0, "dwell_time": 0.2, "first_update": 0.0}],
 }  # fmt: skip
 JITTER = {"model": "jitter", "alpha": 0.03, "beta": 0.01, "estimate": 0.028}
 
@@ -51,6 +59,9 @@ def _short(law: str, variant) -> object:
     gains = load(LAWS[law]).gains["f1"].model_dump(exclude_none=True)
     p = variant(SHORT, name=f"{law}.yaml")
     raw = yaml.safe_load(p.read_text())
+    if CONTROLLERS[law].senses:  # its own scenario, cut to 1 s
+        raw = deep_update(yaml.safe_load(LAWS[law].read_text()), {"time": SHORT["time"]})
+        raw["metrics"], raw["checks"] = SHORT["metrics"], []
     raw["controller"] = {"type": law, "gains": gains}  # replaced whole
     if CONTROLLERS[law].self_delay:
         raw["comms"] = {"default": JITTER}

@@ -41,7 +41,7 @@ def graph_facts(loaded: Loaded) -> dict[str, Any]:
         "strongly_connected": strongly,
         "assumption_2_5": _holds(g.check_assumption_2_5),
         "assumption_3_5": _holds(g.check_assumption_3_5),
-        "assumption_5_1": {"holds": strongly and len(g.b) > 0},
+        "assumption_5_1": _holds(g.check_assumption_5_1),
         "max_real_eig_minus_L_minus_B": float(eig.real.max()),
     }
 
@@ -94,6 +94,12 @@ def dwell_facts(
             r: cale.dwell_time(ex.p_low, ex.p_up, float(k), float(lam), r).tau_d
             for r in cale.PSI_READINGS
         }
+        chosen = getattr(gains, "dwell_time", None)  # the reputation law's: the network's
+        if isinstance(chosen, int | float):  # weight updates at least this far apart
+            out["scenario_dwell_time_s"] = float(chosen)
+            out["scenario_dwell_time_meets"] = {
+                r: float(chosen) >= tau for r, tau in out["dwell_time_s"].items()
+            }
     return out
 
 

@@ -21,6 +21,7 @@ tests/test_laws.py holds them equal bit for bit. Sums over a follower's edges ru
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import ClassVar
 
 import numba
@@ -39,6 +40,26 @@ class Gains(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, strict=True, allow_inf_nan=False)
 
 
+@dataclass(frozen=True)
+class Wiring:
+    """What a law may be configured with besides its gains: each follower's in-edges (CSR
+    offsets eoff (N + 1,) by receiver, senders (E,) by follower index: an agent knows whom it
+    hears), the control period and, for a law that senses, its sensors' tick period."""
+
+    eoff: np.ndarray
+    senders: np.ndarray
+    dt_control: float
+    sensing_period_s: float | None = None
+
+    @property
+    def n(self) -> int:
+        return len(self.eoff) - 1
+
+    @property
+    def max_in_degree(self) -> int:
+        return int(np.diff(self.eoff).max()) if self.n else 0
+
+
 class Law:
     """A control law (subclasses: one module per law, the seed's equation numbers)."""
 
@@ -54,12 +75,19 @@ class Law:
     # reads intermittent measurements of its neighbours' true relative positions: E more inbox
     # rows after the channel rows (mjsync.sensing); the scenario must give `sensing`
     senses: ClassVar[bool] = False
+    # per in-edge quantities of S the run records (`Result.edge_trace`, with the loop's a)
+    edge_trace: ClassVar[tuple[str, ...]] = ()
     description: ClassVar[str] = ""
     publish_kernel: ClassVar[object | None] = None  # numba dispatchers with the LAW signature
     control_kernel: ClassVar[object]
 
-    def __init__(self, m: int) -> None:
+    needs_wiring: ClassVar[bool] = False  # its arrays' sizes depend on the graph (`Wiring`)
+
+    def __init__(self, m: int, wiring: Wiring | None = None) -> None:
+        if self.needs_wiring and wiring is None:
+            raise ValueError(f"the {self.name} law needs its network's wiring")
         self.m = m
+        self.wiring = wiring
 
     # -- configuration as arrays -------------------------------------------------------
     def gain_row(self, g: Gains) -> list[float]:
@@ -99,6 +127,11 @@ class Law:
     def n_published(self) -> int:
         return len(self.publishes) * self.m
 
+    def edge_trace_columns(self, n_state: int) -> tuple[int, int]:
+        """(S column of in-edge slot 0's first `edge_trace` field, columns per slot): follower
+        i's d-th in-edge keeps them at offset + d * stride."""
+        return 0, 0
+
     def env(self) -> Array:
         """(n,) int64: addresses of compiled helpers the kernels call (none by default)."""
         return np.zeros(0, dtype=np.int64)
@@ -116,7 +149,8 @@ class Law:
         return np.zeros((*X.shape[:2], 0)), S.copy()
 
     def reference_control(self, *arrays: Array) -> tuple[Array, Array]:
-        """(u (B, N, m), new S) from the LAW arrays (env and out excluded)."""
+        """(u (B, N, m), new S) from the LAW arrays (env and out excluded); a law that changes
+        its edge weights writes them into the a it was given, as its kernel does."""
         raise NotImplementedError
 
 

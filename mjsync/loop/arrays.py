@@ -73,6 +73,11 @@ class Rec(NamedTuple):
     steps: np.ndarray  # (B0,) physics steps taken
     stop: np.ndarray  # (B0, 4) [k, stage, hook, code] of a lane's stop, -1: none
     stopped: np.ndarray  # (B,) bool scratch of the kernel
+    # the law's `edge_trace` fields and the weight a of every follower edge, every `every`-th
+    # control step: W (n_ctrl / every, B0, E, n_fields + 1); trace [every (0: none), S column
+    # of slot 0, columns per slot, n_fields]
+    W: np.ndarray
+    trace: np.ndarray
 
 
 LANE_FIELDS: dict[type, tuple[str, ...]] = {

@@ -2,7 +2,8 @@
 
 One control step (time t = k * dt_control):
     sense       X[b, i, :2m] = q_i, q_i' of every lane b (the plant's coordinate maps)
-    record      t, q, q' (true) of every lane; lane 0's qpos at the recording's frame times
+    record      t, q, q' (true) of every lane; lane 0's qpos at the recording's frame times;
+                after control, a law's traced per-edge state and its edge weights
     sense       a sensing law's in-edges sensed this step: x_j - x_i (true) into its inbox
     localize    each agent's own estimate x_hat = x + its error (when the scenario has any):
                 from here on X holds what the agent believes, uses and broadcasts
@@ -73,6 +74,20 @@ def sense_neighbours(X, inbox, inbox_t, row0, sensed, eoff, senders, t, m):
                     for c in range(m):
                         inbox[b, row0 + e, c] = X[b, j, c] - X[b, i, c]
                     inbox_t[b, row0 + e] = t
+
+
+@numba.njit(cache=True, _nrt=False)
+def trace_edges(W, row, lane_id, S, a, eoff, trace):
+    """W[row, lane, e] = [the law's traced fields of edge e's slot | a_e] for every lane."""
+    off, stride, nf = trace[1], trace[2], trace[3]
+    for b in range(S.shape[0]):
+        lid = lane_id[b]
+        for i in range(S.shape[1]):
+            for e in range(eoff[i], eoff[i + 1]):
+                o = off + (e - eoff[i]) * stride
+                for f in range(nf):
+                    W[row, lid, e, f] = S[b, i, o + f]
+                W[row, lid, e, nf] = a[b, e]
 
 
 @numba.njit(cache=True, _nrt=False)
@@ -185,6 +200,8 @@ def run_chunk(k0, k1, timing, sim, net, law, chans, hooks, rec, leaders, loc, se
                         frames[f, a] = qpos[a]
         communicate_and_control(t, kk, dt_c, m, net, law, chans, leaders[kk])
         T[k] = t
+        if rec.trace[0] > 0 and k % rec.trace[0] == 0:
+            trace_edges(rec.W, k // rec.trace[0], lane_id, law.S, net.a, net.eoff, rec.trace)
         any_stop = False
         for b in range(B):
             lid = lane_id[b]

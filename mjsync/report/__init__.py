@@ -9,6 +9,7 @@ write its comparison with the seed: `OUT/<chapter>.md` and the figures under `OU
     ships.py     Chapter 2, Sec. 2.5.2: Figs. 2-7, 2-8 and the ships' metrics
     auvs.py      Chapter 3, Sec. 3.4: Figs. 3-2 to 3-4 and the containment metrics
     ch4.py       Chapter 4, Sec. 4.2.2 and 4.5: the example, Table 4-3, Figs. 4-2, 4-4 to 4-6
+    ch5.py       Chapter 5, Sec. 5.5 and 5.6: Table 5-2, the dwell time, Figs. 5-2 to 5-6
 
 A chapter is an entry of `CHAPTERS`: its name, a title and the module whose
 `build(out, sweeps) -> Built` writes it. A later chapter adds a module and one entry; the
@@ -91,6 +92,12 @@ CHAPTERS: dict[str, Chapter] = {
             "Chapter 4, Sec. 4.2.2 and 4.5: communication-delayed PD with self-delayed feedback "
             "(Table 4-3, Figs. 4-2, 4-4 to 4-6)",
             "mjsync.report.ch4",
+        ),
+        Chapter(
+            "ch5",
+            "Chapter 5, Sec. 5.5 and 5.6: trust and reputation weighted consensus with dwell "
+            "time (Table 5-2, Figs. 5-2 to 5-6)",
+            "mjsync.report.ch5",
         ),
     )
 }

@@ -99,7 +99,7 @@ class Context:
         rec = error_record(sid, gains, None)
         try:
             loaded = self.with_gains(gains)
-            result = Runner(loaded, hooks=self.hooks).run()[0]
+            result = Runner(loaded, hooks=self.hooks, trace=False).run()[0]
             self._fill(rec, result, loaded)
         except Exception as e:  # one bad sample must not kill the sweep
             _fail(rec, e)
@@ -123,7 +123,10 @@ class Context:
             t0, c0 = time.perf_counter(), time.process_time()
             try:
                 runner = Runner(
-                    self.base, lanes=[ld.gains for _, _, ld in members], hooks=self.hooks
+                    self.base,
+                    lanes=[ld.gains for _, _, ld in members],
+                    hooks=self.hooks,
+                    trace=False,
                 )
                 results: list[Result] | None = runner.run()
             except Exception:  # the batch failed as a whole: one by one, each says why

@@ -1,0 +1,13 @@
+# Chapter 5, Sec. 5.6 (Fig. 5-6): ch5_reputation.yaml with the alternative reputation (5-21),
+# whose recommendations are not weighted by the recommender's reputation. The seed: J(160, 180)
+# 10.7 % larger than with (5-6).
+# Run:  mjsync run ch5_reputation_alt
+schema_version: 1
+extends: ch5_reputation.yaml
+name: ch5_reputation_alt
+description: >
+  Seed Sec. 5.6, Fig. 5-6: the reputation (5-21) without the recommender's weight zeta_in.
+controller:
+  type: reputation
+  gains: {k: 60, lam: 20, s: 1.0, t_bar: 10.0, eta_zeta: 10.0, eta_sigma: 0.1,
+          reputation: unweighted, dwell_time: 2.4, first_update: 120.0}
