@@ -54,3 +54,18 @@ def test_bad_instances(variant, metrics, checks, path, reason) -> None:
     with pytest.raises(ScenarioError) as err:
         load(variant({**SHORT, "metrics": {**SHORT["metrics"], **metrics}, "checks": checks}))
     assert err.value.path == path and reason in err.value.reason, str(err.value)
+
+
+def test_a_relative_check_bounds_the_ratio_of_two_metrics(variant) -> None:
+    checks = [
+        {"metric": "J_f123", "relative_to": "J", "max": 1.0},  # agents 1-3 of four: at most J
+        {"metric": "J_f123", "relative_to": "J", "min": 1.0},
+    ]
+    p = variant({**SHORT, "metrics": INSTANCES, "checks": checks})
+    rep = run(load(p), out=None, record=False)
+    ratio = rep.values["J_f123"] / rep.values["J"]
+    assert 0 < ratio < 1
+    below, above = rep.checks
+    assert below.name == "J_f123 / J" and below.value == pytest.approx(ratio, rel=1e-15)
+    assert below.passed and not above.passed
+    assert below.bound == "<= 1.0" and above.bound == ">= 1.0"

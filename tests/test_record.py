@@ -407,3 +407,36 @@ def test_series_rate_thins_the_recordings_series_only(variant, tmp_path) -> None
     chunks = _chunks(out / "recording.rrd")
     assert _rows_on(chunks, "/plots/error/f1/q1", "sim_time") == 100  # 1 s at 100 Hz
     assert len(np.load(out / "trajectory.npz")["t"]) == 1000  # every 1 ms control step
+
+
+def test_chapter_5_layers(tmp_path) -> None:
+    """A reputation run's recording: trust, reputation and weight of every edge, the sensing
+    events as points on their own times, the broadcast errors, the faulty agent marked, and one
+    tab per layer."""
+    import yaml
+
+    from mjsync.cli import main
+    from mjsync.paths import scenarios_dir
+
+    raw = yaml.safe_load((scenarios_dir() / "ch5_reputation.yaml").read_text())
+    raw["time"]["duration"] = 3.0
+    raw["metrics"], raw["checks"] = {}, [{"metric": "J", "max": 1e9}]
+    raw["controller"]["gains"]["first_update"] = 1.0
+    raw["localization"]["f4"] = {"error": [30, 30]}  # faulty from the start
+    p = tmp_path / "ch5.yaml"
+    p.write_text(yaml.safe_dump(raw))
+    out = tmp_path / "run"
+    assert main(["run", str(p), "--out", str(out)]) == 0
+    chunks = _chunks(out / "recording.rrd")
+    paths = {c.entity_path for c in chunks}
+    for layer in ("sigma", "zeta", "a"):
+        for edge in ("f1_of_f3", "f1_of_f4", "f4_of_f3"):
+            assert f"/plots/trust/{layer}/{edge}" in paths
+            assert _rows_on(chunks, f"/plots/trust/{layer}/{edge}", "sim_time") == 300
+    sensed = _rows_on(chunks, "/plots/sensing/f2", "sim_time")
+    assert 20 <= sensed <= 40  # 3 s at 20 Hz, half the ticks: about 30
+    assert "SeriesPoints:marker_sizes" in _static_row(chunks, "/plots/sensing/f2")
+    assert _rows_on(chunks, "/plots/broadcast_error/f4", "sim_time") == 300
+    label = _static_row(chunks, "/world/agents/f4/label")
+    assert "faulty" in label["Points3D:labels"][0]
+    assert "faulty" not in _static_row(chunks, "/world/agents/f1/label")["Points3D:labels"][0]

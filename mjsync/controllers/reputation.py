@@ -44,6 +44,7 @@ from mjsync.sensing import NEVER
 HEAD = 1  # S columns before the slots: [updates done]
 SIGMA, ZETA, DZETA, LAST, OLDEST, RING, VALUES = range(7)  # columns of a slot
 G_IDS = 10  # G column of the first slot's sender
+MAX_WINDOW = 100_000  # measurements a trust window may hold (its ring, per in-edge)
 
 
 class ReputationGains(Gains):
@@ -185,8 +186,21 @@ class Reputation(Law):
         return math.floor(t_bar / period + 1e-9) + 1
 
     def gain_row(self, g: Gains) -> list[float]:
-        """[k .. sigma_T | first_update | dwell_time]; `gain_array` places each agent's turn."""
+        """[k .. sigma_T | first_update | dwell_time]; `gain_array` places each agent's turn.
+        ValueError for a dwell time shorter than the control period or a trust window that
+        would hold more than MAX_WINDOW measurements."""
         assert isinstance(g, ReputationGains)
+        w = self.wiring
+        if w is not None and g.dwell_time < w.dt_control * (1 - 1e-9):
+            raise ValueError(
+                f"dwell_time: {g.dwell_time:g} s is shorter than the control period "
+                f"{w.dt_control:g} s (the weights change only on control steps)"
+            )
+        if w is not None and self.window([[g]]) > MAX_WINDOW:
+            raise ValueError(
+                f"t_bar: a window of {g.t_bar:g} s holds {self.window([[g]]):,} measurements at "
+                f"the sensing rate, more than {MAX_WINDOW:,}"
+            )
         return [g.k, g.lam, g.s, g.t_bar, g.eta_zeta, g.eta_sigma,
                 1.0 if g.reputation == "weighted" else 0.0, g.sever_below, g.first_update,
                 g.dwell_time]  # fmt: skip

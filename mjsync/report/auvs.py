@@ -12,7 +12,7 @@ from mjsync import metrics as met
 from mjsync.job import RunReport
 from mjsync.report import Built, run_packaged
 from mjsync.report.plots import Panel, panel_figure
-from mjsync.report.text import fmt, git_commit, md_table, shown
+from mjsync.report.text import fmt, md_table, revision, shown, this_commit
 
 SCENARIO = "ch3_containment_auvs"
 MARKS = (0.0, 25.0, 50.0, 75.0, 100.0)  # s, labelled instants of Figs. 3-2 and 3-3
@@ -89,9 +89,7 @@ def build(out: Path, sweeps: Path) -> Built:
         w = rep.loaded.windows[name]
         rows.append([f"`{name}` ({unit})", f"[{w[0]:g}, {w[1]:g}] s",
                      fmt(rep.values[name], 3), bound, seed])  # fmt: skip
-    head, dirty = git_commit(Path(__file__).resolve().parents[2])
-    rev = "not in a git checkout" if head is None else f"`{head}`" + (
-        " (with uncommitted changes in tracked files)" if dirty else "")  # fmt: skip
+    rev = revision(this_commit())
     L, ts = rep.loaded, rep.loaded.spec.time
     lines = [
         "# Chapter 3, Sec. 3.4: five REMUS 100 contained by four leaders",

@@ -26,7 +26,7 @@ from mjsync.report import Built, run_scenario
 from mjsync.report import analysis as an
 from mjsync.report.plots import Panel, panel_figure
 from mjsync.report.sweeps import SweepStatus, describe, gains_match, read_sweep_status
-from mjsync.report.text import fmt, git_commit, md_table, shown
+from mjsync.report.text import fmt, md_table, revision, shown, this_commit
 from mjsync.runner import Result
 from mjsync.scenario import Loaded, load
 
@@ -480,11 +480,7 @@ def render_markdown(
     """The text of ch2.md (figures given as paths relative to it)."""
     L = runs[0].loaded
     ts = L.spec.time
-    head, dirty = commit
-    if head is None:
-        rev = "not in a git checkout"
-    else:
-        rev = f"`{head}`" + (" (with uncommitted changes in tracked files)" if dirty else "")
+    rev = revision(commit)
     lines = [
         "# Chapter 2, Sec. 2.4: decentralized RISE vs. [1] and [2, Sec. IV]",
         "",
@@ -707,7 +703,7 @@ def build(out: Path, sweeps: Path) -> Built:
     out.mkdir(parents=True, exist_ok=True)
     figs = write_figures(runs, out / "ch2")
     rel = [f"ch2/{p.name}" for p in figs]
-    commit = git_commit(Path(__file__).resolve().parents[2])
+    commit = this_commit()
     md = out / "ch2.md"
     md.write_text(render_markdown(runs, numbers, hand, statuses, rel, commit, other_sweeps(sweeps)))
     lines = ["ch2: Table 2-2, seed vs ours"]

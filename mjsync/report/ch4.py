@@ -26,7 +26,7 @@ from mjsync.job import RunReport
 from mjsync.paths import scenarios_dir
 from mjsync.report import Built, run_packaged, say
 from mjsync.report.plots import Panel, panel_figure
-from mjsync.report.text import fmt, git_commit, md_table
+from mjsync.report.text import fmt, md_table, revision, this_commit
 from mjsync.runner import Runner
 from mjsync.scenario import load
 from mjsync.sweep import results as res
@@ -394,12 +394,7 @@ def build(out: Path, sweeps: Path) -> Built:
 
 
 def _text(ex, arms, J, per_channel, grids, refine, refine_pc, scan, k_unstable, figs) -> list[str]:
-    head, dirty = git_commit(Path(__file__).resolve().parents[2])
-    rev = (
-        "not in a git checkout"
-        if head is None
-        else f"`{head}`" + (" (with uncommitted changes in tracked files)" if dirty else "")
-    )
+    rev = revision(this_commit())
     claims = {
         ("0.2", "a"): "bounded convergence",
         ("0.2", "b"): "asymptotic convergence",

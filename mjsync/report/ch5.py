@@ -13,7 +13,7 @@ from mjsync.analyze.facts import analyze
 from mjsync.job import RunReport
 from mjsync.report import Built, run_packaged, say
 from mjsync.report.plots import Panel, panel_figure
-from mjsync.report.text import fmt, git_commit, md_table, shown
+from mjsync.report.text import fmt, md_table, revision, shown, this_commit
 
 RUNS = {"(5-6)": "ch5_reputation", "(5-21)": "ch5_reputation_alt",
         "(5-6), severing": "ch5_reputation_sever"}  # fmt: skip
@@ -114,9 +114,7 @@ def build(out: Path, sweeps: Path) -> Built:
         ["tau_d (s)", fmt(SEED_P[2], 2), f"{fmt(d.get('whole'), 3)} (psi = min(lambda, k/4)), "
          f"{fmt(d.get('half'), 3)} (psi = min(lambda, k/4) / 2)"],
     ]  # fmt: skip
-    head, dirty = git_commit(Path(__file__).resolve().parents[2])
-    rev = "not in a git checkout" if head is None else f"`{head}`" + (
-        " (with uncommitted changes in tracked files)" if dirty else "")  # fmt: skip
+    rev = revision(this_commit())
     L, ts = w.loaded, w.loaded.spec.time
     lines = [
         "# Chapter 5, Sec. 5.6: trust and reputation weighted consensus with dwell time",

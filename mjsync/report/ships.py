@@ -20,7 +20,7 @@ from mjsync.job import RunReport
 from mjsync.report import Built, run_packaged
 from mjsync.report import analysis as an
 from mjsync.report.plots import Panel, panel_figure
-from mjsync.report.text import fmt, git_commit, md_table, shown
+from mjsync.report.text import fmt, md_table, revision, shown, this_commit
 from mjsync.world import World
 
 SCENARIO = "ch2_formation_ships"
@@ -166,9 +166,7 @@ def render(reps: Sequence[RunReport], figures: Sequence[str], commit: tuple[str 
            ) -> str:  # fmt: skip
     rep = reps[0]
     L, ts = rep.loaded, rep.loaded.spec.time
-    head, dirty = commit
-    rev = "not in a git checkout" if head is None else f"`{head}`" + (
-        " (with uncommitted changes in tracked files)" if dirty else "")  # fmt: skip
+    rev = revision(commit)
     a, b, dist, when = closest_pass(rep)
     peak_t, peak_m_t, late_f, late_m = efforts(rep)
     n_touch, t_touch = touching(rep)
@@ -235,7 +233,7 @@ def build(out: Path, sweeps: Path) -> Built:
     figs = [fig_2_7(reps[0], out / "ships" / "fig2-7.png"),
             fig_2_8(reps[0], out / "ships" / "fig2-8.png")]  # fmt: skip
     md = out / "ships.md"
-    commit = git_commit(Path(__file__).resolve().parents[2])
+    commit = this_commit()
     md.write_text(render(reps, [f"ships/{p.name}" for p in figs], commit))
     lines = ["ships: Sec. 2.5.2, ours (hulls pass | hulls collide)"]
     for row in metric_rows(reps):

@@ -48,6 +48,19 @@ def git_commit(root: Path) -> tuple[str | None, bool]:
         return None, False
 
 
+def revision(commit: tuple[str | None, bool]) -> str:
+    """A report's "commit ..." text from git_commit's (hash, dirty)."""
+    head, dirty = commit
+    if head is None:
+        return "not in a git checkout"
+    return f"`{head}`" + (" (with uncommitted changes in tracked files)" if dirty else "")
+
+
+def this_commit() -> tuple[str | None, bool]:
+    """git_commit of the checkout this package runs from."""
+    return git_commit(Path(__file__).resolve().parents[2])
+
+
 def shown(path: Path) -> str:
     """A path relative to the working directory when it is below it."""
     try:
