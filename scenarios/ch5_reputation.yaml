@@ -2,8 +2,11 @@
 # parameters track the leader under trust and reputation weighted consensus (5-2)-(5-7). Each
 # agent broadcasts its own estimate x_hat_i = x_i + Delta x_i; agent 4's localization fails at
 # t = 60 s (a 90 m offset swinging 30 m at 7 rad/s). From t = 120 s the agents update their
-# edge weights from their reputations, round robin every tau_d = 2.4 s (Sec. 5.5's dwell time:
-# `mjsync analyze ch5_reputation`).
+# edge weights from their reputations, staggered by tau_d = 2.4 s (Sec. 5.5's dwell time:
+# `mjsync analyze ch5_reputation`): agent 1 at 120 s, agent 2 at 122.4 s, agent 3 at 124.8 s,
+# agent 4 at 127.2 s, once each ("the first update occurs at 120 s and the agents' updates are
+# staggered in time in intervals of tau_d"; this reading gives the seed's J(160, 180): 4.29
+# against 4.30). ch5_reputation_repeated.yaml goes on updating, round robin, to the end.
 # Run:  mjsync run ch5_reputation
 #
 # Assumed where the seed is silent (docs/reputation.md): Fig. 5-1's graph (1 hears 3, 4; 2 hears
@@ -53,12 +56,13 @@ controller:
     reputation: weighted                           # (5-6)
     dwell_time: 2.4                                # tau_d, Sec. 5.6
     first_update: 120.0
+    rounds: 1                                      # each agent updates once (see above)
 metrics:
   J_40_60: {metric: error_norm_rms, window: [40, 60], agents: [f1, f2, f3]}
   J_100_120: {metric: error_norm_rms, window: [100, 120], agents: [f1, f2, f3]}
   J_160_180: {metric: error_norm_rms, window: [160, 180], agents: [f1, f2, f3]}
 record: {every: 10}                                # trajectory and series at 100 Hz
-checks:                                            # measured 3.682 / 42.19 / 3.680
+checks:                                            # measured 3.682 / 42.19 / 4.290
   - {metric: J_40_60, max: 3.9}                    # about sum_i ||Delta x_i||: 3.69
   - {metric: J_100_120, relative_to: J_40_60, min: 1.5}   # the fault hurts
   - {metric: J_160_180, relative_to: J_40_60, max: 1.2}   # the weighted consensus recovers

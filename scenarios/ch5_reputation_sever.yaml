@@ -14,4 +14,5 @@ description: >
 controller:
   type: reputation
   gains: {k: 60, lam: 20, s: 1.0, t_bar: 10.0, eta_zeta: 10.0, eta_sigma: 0.1,
-          reputation: weighted, dwell_time: 2.4, first_update: 120.0, sever_below: 0.01}
+          reputation: weighted, dwell_time: 2.4, first_update: 120.0, sever_below: 0.01,
+          rounds: 1}

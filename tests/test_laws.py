@@ -47,7 +47,8 @@ CASES = {
     "reputation/unweighted+severing": {"k": 6.0, "lam": 2.0, "s": 1.0, "t_bar": 0.01,
                                        "eta_zeta": 5.0, "eta_sigma": 2.0,
                                        "reputation": "unweighted", "dwell_time": 0.001,
-                                       "first_update": 0.098, "sever_below": 0.3},
+                                       "first_update": 0.098, "sever_below": 0.3,
+                                       "rounds": 2},
     # the NN law's options: sigmoid units, the robust term, fewer hidden units in one lane
     "nn_adaptive/sigmoid+robust": {"lam": 8.0, "c": 30.0, "F": 20.0, "kappa": 0.05,
                                    "hidden": 6, "activation": "sigmoid", "k_z": 0.5,
@@ -361,7 +362,8 @@ def reputation_equations(g, m: int, p: int, n: int) -> Callable:
             window = [v for tl, v in seen[j] if tl >= ib.t - g.t_bar]
             sigma[j] = sum(window) / len(window) if window else 1.0
         turn = g.first_update + p * g.dwell_time + (done - 1) * n * g.dwell_time
-        if done == 0 or ib.t >= turn - 0.5 * ib.dt:  # (5-7), Remark 5.1's severing
+        left = g.rounds is None or done <= g.rounds
+        if done == 0 or (left and ib.t >= turn - 0.5 * ib.dt):  # (5-7), Remark 5.1's severing
             kept = {j: z for j, z in zeta.items() if not sigma[j] < g.sever_below}
             total = sum(kept.values())
             for j in zeta:

@@ -28,7 +28,11 @@ def test_kernel_reference_and_equations_agree_over_many_windows(law: str) -> Non
     updates = 0
     prev = None
     for c, (X, inbox, lead), (pub_k, u_k, S_k), (pub_r, u_r, S_r) in run_both(
-        law, 2, seed=8, steps=300, gains={"first_update": 0.11, "dwell_time": 0.004}
+        law,
+        2,
+        seed=8,
+        steps=300,
+        gains={"first_update": 0.11, "dwell_time": 0.004, "rounds": None},
     ):
         assert np.array_equal(u_k, u_r) and np.array_equal(S_k, S_r)
         assert np.array_equal(pub_k, pub_r)
@@ -61,13 +65,15 @@ def _variant(tmp_path, name: str, **over) -> object:
     return load(p)
 
 
-def test_weights_change_on_each_agents_turn_only(tmp_path) -> None:
-    """a_ij(0) = 1/|N_i|; agent p's weights change at first_update + (p + l F) tau_d and are
-    constant in between (the network switches at most every tau_d)."""
+@pytest.mark.parametrize("rounds", [None, 1, 2])
+def test_weights_change_on_each_agents_turn_only(tmp_path, rounds: int | None) -> None:
+    """a_ij(0) = 1/|N_i|; agent p's weights change at first_update + (p + l F) tau_d for the
+    rounds l asked for and are constant in between (the network switches at most every
+    tau_d)."""
     loaded = _variant(tmp_path, "turns", **{
         "time.duration": 4.0, "controller.gains.first_update": 1.0,
-        "controller.gains.dwell_time": 0.25, "record": {"every": 1},
-        "localization.f4.error": ["-0.5 + 3*step(t - 0.5)", "-0.5"],
+        "controller.gains.dwell_time": 0.25, "controller.gains.rounds": rounds,
+        "record": {"every": 1}, "localization.f4.error": ["-0.5 + 3*step(t - 0.5)", "-0.5"],
     })  # fmt: skip
     res = Runner(loaded).run()[0]
     a, t = res.edge_trace["a"], res.edge_trace_t
@@ -77,7 +83,7 @@ def test_weights_change_on_each_agents_turn_only(tmp_path) -> None:
     for p in range(g.n):
         cols = np.flatnonzero(g.receivers == p)
         rows = np.flatnonzero(np.any(a[1:, cols] != a[:-1, cols], axis=1)) + 1
-        turns = 1.0 + 0.25 * p + 0.25 * g.n * np.arange(4)
+        turns = 1.0 + 0.25 * p + 0.25 * g.n * np.arange(rounds or 4)
         turns = turns[turns < 4.0]
         np.testing.assert_allclose(t[rows], turns, atol=1.5e-3)
         np.testing.assert_allclose(a[rows[-1], cols].sum(), 1.0, rtol=1e-12)
@@ -114,10 +120,11 @@ def test_the_fault_hurts_and_the_reputation_weighted_consensus_recovers() -> Non
     assert v["J_160_180"] <= 1.2 * v["J_40_60"]
 
 
-def test_the_alternative_reputation_lowers_the_well_localized_agents_reputations() -> None:
-    """Fig. 5-6: with (5-21), zeta_21, zeta_32 and zeta_13 are lower than with (5-6), and more
-    weight is left on the faulty agent; J(160, 180) is within 1 % of (5-6)'s (the seed says
-    10.7 % larger: docs/reputation.md explains why it cannot be here)."""
+def test_the_alternative_reputation_recovers_less() -> None:
+    """Fig. 5-6: with (5-21), zeta_21, zeta_32 and zeta_13 are lower than with (5-6) and more
+    weight is left on the faulty agent: J(160, 180) is larger (the seed: 10.7 %). Updated on
+    every turn to the end instead of once (ch5_reputation_repeated), the weights on agent 4 go
+    on falling and J(160, 180) is lower (docs/reputation.md)."""
     w, u = _full("ch5_reputation"), _full("ch5_reputation_alt")
     g = w.loaded.graph
 
@@ -129,5 +136,7 @@ def test_the_alternative_reputation_lowers_the_well_localized_agents_reputations
     for j, i in (("f1", "f2"), ("f2", "f3"), ("f3", "f1")):
         assert at(u, "zeta", 170.0, j, i) < 0.8 * at(w, "zeta", 170.0, j, i)
         assert at(u, "a", 170.0, "f4", i) > at(w, "a", 170.0, "f4", i)
-    ratio = u.values["J_160_180"] / w.values["J_160_180"]
-    assert abs(ratio - 1.0) < 0.01
+    assert u.values["J_160_180"] > 1.05 * w.values["J_160_180"]
+    repeated = _full("ch5_reputation_repeated")
+    assert repeated.values["J_160_180"] < w.values["J_160_180"]
+    assert at(repeated, "a", 179.0, "f4", "f2") < 0.1 * at(w, "a", 179.0, "f4", "f2")

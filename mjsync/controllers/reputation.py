@@ -13,16 +13,18 @@
 x~_ij = x_j - x_i is what i's sensor measured (its inbox's sensing row of edge j -> i, stamped
 when sensed, `mjsync.sensing`), x_hat_ij = x_hat_j - x_hat_i what the messages said at that
 instant. Agent i's update times: t_di^l = first_update + (p_i + (l - 1) F) tau_d for its
-position p_i among the F followers (round robin: the network switches at most every tau_d),
-and a_ij(0) = 1/|N_i| by (5-7) at t = 0. With `sever_below` = sigma_T > 0 (Remark 5.1, beyond
-the seed) an update sets a_ij = 0 for a neighbour whose trust is below sigma_T and normalizes
-over the others. The law writes the loop's edge weights a of its own in-edges.
+position p_i among the F followers, l = 1 .. `rounds` (round robin: the network switches at
+most every tau_d; the seed's Sec. 5.6 is one round), and a_ij(0) = 1/|N_i| by (5-7) at
+t = 0. With `sever_below` = sigma_T > 0 (Remark 5.1, beyond the seed) an update sets a_ij = 0
+for a neighbour whose trust is below sigma_T and normalizes over the others. The law writes
+the loop's edge weights a of its own in-edges.
 
 Round 1 publishes zeta_i,. (F values, by follower index; 0 where i does not hear j) and the
 mask of whom i hears (F values, 1 or 0): the recommendations of (5-6) and N_i and N_j.
 
 Gains G: [k | lambda | s | t_bar | eta_zeta | eta_sigma | weighted (1: (5-6), 0: (5-21)) |
-sigma_T | t_d1 (agent's first update) | period (F tau_d) | sender of each in-edge slot (D)].
+sigma_T | rounds (0: no end) | t_d1 (agent's first update) | period (F tau_d) | sender of each
+in-edge slot (D)].
 State S: [updates done | D slots of (sigma, zeta, dzeta, last stamp, oldest time in the window,
 ring head, C trust terms, C their times)], C = the most measurements a window can hold.
 """
@@ -43,7 +45,8 @@ from mjsync.sensing import NEVER
 
 HEAD = 1  # S columns before the slots: [updates done]
 SIGMA, ZETA, DZETA, LAST, OLDEST, RING, VALUES = range(7)  # columns of a slot
-G_IDS = 10  # G column of the first slot's sender
+ROUNDS, TURN, PERIOD = 8, 9, 10  # G columns of the schedule
+G_IDS = 11  # G column of the first slot's sender
 MAX_WINDOW = 100_000  # measurements a trust window may hold (its ring, per in-edge)
 
 
@@ -63,6 +66,8 @@ class ReputationGains(Gains):
     first_update: float = Field(ge=0, description="the first agent's first update (5-7), s")
     sever_below: float = Field(0.0, ge=0, lt=1, description="sigma_T of Remark 5.1: an update "
                                "sets a_ij = 0 if sigma_ij < sigma_T; 0: never")  # fmt: skip
+    rounds: int | None = Field(None, ge=1, description="rounds of updates (each agent once per "
+                               "round); none: on every turn to the end")  # fmt: skip
 
 
 @numba.njit(cache=True, inline="always")
@@ -128,8 +133,9 @@ def reputation_control(t, dt, X, inbox, inbox_t, a, eoff, lead, lead_t, b, poff,
                     S[bb, i, o + SIGMA] = total / count if count > 0 else 1.0
                     S[bb, i, o + OLDEST] = oldest
             # (5-7) at t = 0 and at the agent's update times
-            done = S[bb, i, 0]
-            if done == 0.0 or t >= G[bb, i, 8] + (done - 1.0) * G[bb, i, 9] - 0.5 * dt:
+            done, rounds = S[bb, i, 0], G[bb, i, ROUNDS]
+            turn = G[bb, i, TURN] + (done - 1.0) * G[bb, i, PERIOD]
+            if done == 0.0 or ((rounds == 0.0 or done <= rounds) and t >= turn - 0.5 * dt):
                 total = 0.0
                 for d in range(n_i):
                     o = _slot(d, C)
@@ -186,7 +192,8 @@ class Reputation(Law):
         return math.floor(t_bar / period + 1e-9) + 1
 
     def gain_row(self, g: Gains) -> list[float]:
-        """[k .. sigma_T | first_update | dwell_time]; `gain_array` places each agent's turn.
+        """[k .. sigma_T | rounds | first_update | dwell_time]; `gain_array` places each
+        agent's turn.
         ValueError for a dwell time shorter than the control period or a trust window that
         would hold more than MAX_WINDOW measurements."""
         assert isinstance(g, ReputationGains)
@@ -202,8 +209,8 @@ class Reputation(Law):
                 f"the sensing rate, more than {MAX_WINDOW:,}"
             )
         return [g.k, g.lam, g.s, g.t_bar, g.eta_zeta, g.eta_sigma,
-                1.0 if g.reputation == "weighted" else 0.0, g.sever_below, g.first_update,
-                g.dwell_time]  # fmt: skip
+                1.0 if g.reputation == "weighted" else 0.0, g.sever_below,
+                float(g.rounds or 0), g.first_update, g.dwell_time]  # fmt: skip
 
     def gain_array(self, gains: Sequence[Sequence[Gains]], bias: np.ndarray | None = None
                    ) -> np.ndarray:  # fmt: skip
@@ -299,8 +306,10 @@ class Reputation(Law):
         S[ln, r, col + SIGMA] = np.where(redo, sigma, S[ln, r, col + SIGMA])
         S[ln, r, col + OLDEST] = np.where(redo, oldest, S[ln, r, col + OLDEST])
         # (5-7)
-        done = S[..., 0]
-        due = (done == 0.0) | (t >= G[..., 8] + (done - 1.0) * G[..., 9] - 0.5 * dt)  # (B, N)
+        done, rounds = S[..., 0], G[..., ROUNDS]
+        turn = G[..., TURN] + (done - 1.0) * G[..., PERIOD]
+        left = (rounds == 0.0) | (done <= rounds)
+        due = (done == 0.0) | (left & (t >= turn - 0.5 * dt))  # (B, N)
         zeta, sig = S[ln, r, col + ZETA], S[ln, r, col + SIGMA]
         kept = ~(sig < g["sigma_T"])
         total = np.zeros(done.shape)

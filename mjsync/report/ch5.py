@@ -16,7 +16,8 @@ from mjsync.report.plots import Panel, panel_figure
 from mjsync.report.text import fmt, md_table, revision, shown, this_commit
 
 RUNS = {"(5-6)": "ch5_reputation", "(5-21)": "ch5_reputation_alt",
-        "(5-6), severing": "ch5_reputation_sever"}  # fmt: skip
+        "(5-6), severing": "ch5_reputation_sever",
+        "(5-6), repeated updates": "ch5_reputation_repeated"}  # fmt: skip
 SEED_J = {"J_40_60": 4.64, "J_100_120": 8.68, "J_160_180": 4.30}  # Table 5-2
 SEED_ALT = 0.107  # (5-21)'s J(160, 180) is 10.7 % larger (Sec. 5.6)
 SEED_P = (0.119, 8.28, 2.4)  # p_low, p_up, tau_d (s)
@@ -77,6 +78,7 @@ def build(out: Path, sweeps: Path) -> Built:
     folder = out / "ch5"
     reps = {label: run_packaged(name) for label, name in RUNS.items()}
     w, alt, sev = reps["(5-6)"], reps["(5-21)"], reps["(5-6), severing"]
+    again = reps["(5-6), repeated updates"]
     say("analyze: Sec. 5.5's bounds and dwell time")
     facts = analyze(w.loaded)
     figs = [
@@ -135,30 +137,32 @@ def build(out: Path, sweeps: Path) -> Built:
         "Before the fault our J is the agents' own localization offsets (||Delta x_1|| + "
         "||Delta x_2|| + rms ||Delta x_3|| = 1.41 + 1.41 + 0.87 = 3.69): each agent drives its "
         "estimate, not its true state, to the consensus. The seed's 4.64 is larger than that "
-        "floor; we could not find what adds the rest. The relative claims hold: the fault "
-        f"multiplies J by {fmt(w.values['J_100_120'] / w.values['J_40_60'], 3)} (seed 1.87), "
-        "and after the weight updates it is back to "
-        f"{fmt(w.values['J_160_180'] / w.values['J_40_60'], 3)} times its value before (seed "
-        "0.93).",
+        "floor; we could not find what adds the rest. During the fault agent 4's velocity error "
+        "210 cos 7t meets the quadratic terms of (5-1) and shakes agents 2 and 3 by tens of units "
+        "(Fig. 5-2): J(100, 120) is five times the seed's. After the weight updates, J(160, 180) "
+        f"= {fmt(w.values['J_160_180'], 4)} is the seed's 4.30: the fault multiplies J by "
+        f"{fmt(w.values['J_100_120'] / w.values['J_40_60'], 3)} (seed 1.87), and the updates "
+        f"bring it back to {fmt(w.values['J_160_180'] / w.values['J_40_60'], 3)} times its value "
+        "before (seed 0.93). Each agent updates once, staggered by tau_d (the seed's words); "
+        "updating on every turn to the end (last column) drives the weights on agent 4 on down "
+        f"and J(160, 180) to {fmt(again.values['J_160_180'], 4)}.",
         "",
         "## (5-6) against the alternative (5-21)",
         "",
         *md_table(["at steady state", "(5-6)", "(5-21)"], rep_rows),
         "",
-        f"J(160, 180) with (5-21) is {alt_pct:+.2f} % of (5-6)'s (the seed: {100 * SEED_ALT:+.1f} "
-        "%). As the seed says, (5-21) lowers the reputations of the well-localized agents "
-        "(zeta_21, zeta_32, zeta_13) and leaves more weight on the faulty agent 4. But (5-7) "
-        "normalizes each agent's reputations, and on this graph agents 1-3 each hear one "
-        "well-localized neighbour and agent 4: their weights on agent 4 are ~1e-4 either way, "
-        "and its 120 m error leaks only centimetres into x_i, against J's 3.68 of own offsets. "
-        "We do not reproduce the seed's 10.7 % (docs/reputation.md).",
+        f"J(160, 180) with (5-21) is {alt_pct:+.1f} % larger than with (5-6) (the seed: "
+        f"{100 * SEED_ALT:+.1f} %). As the seed says, (5-21) lowers the reputations of the "
+        "well-localized agents (zeta_21, zeta_32, zeta_13), so the one update leaves more weight "
+        "on the faulty agent 4 (docs/reputation.md).",
         "",
         "## Severing (Remark 5.1, beyond the seed)",
         "",
         f"With sigma_T = 0.01, J(160, 180) = {fmt(sev.values['J_160_180'], 4)} against "
-        f"{fmt(w.values['J_160_180'], 4)} without: the reputations already drive agent 4's "
-        "weights to ~1e-4, so cutting them changes little for agents 1-3. Agent 4 distrusts "
-        "every neighbour too (its own estimate is off), so it severs them all and drifts "
+        f"{fmt(w.values['J_160_180'], 4)} without: the update cuts agent 4 off where the "
+        "reputations left it 0.5-2 % of the weight, and agents 1-3 are back at their own "
+        "offsets. Agent 4 distrusts every neighbour too (its own estimate is off), so it "
+        "severs them all and drifts "
         f"(final error {fmt(sev.values['final_tracking_error'], 3)}). The run reports the graph "
         "assumption each time the weights break it:",
         "",
@@ -180,6 +184,6 @@ def build(out: Path, sweeps: Path) -> Built:
     md.write_text("\n".join(lines))
     printed = ["ch5: Sec. 5.6, Table 5-2 (seed | " + " | ".join(reps) + ")"]
     printed += ["  " + "  ".join(f"{c:>12}" for c in row) for row in rows]
-    printed.append(f"  (5-21) vs (5-6), J(160, 180): {alt_pct:+.2f} % (seed +10.7 %)")
+    printed.append(f"  (5-21) vs (5-6), J(160, 180): {alt_pct:+.1f} % (seed +10.7 %)")
     printed.append("  wrote " + ", ".join(str(f) for f in [md, *figs]))
     return Built([md, *figs], printed)
