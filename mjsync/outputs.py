@@ -14,6 +14,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
+from mjsync.controllers.base import consensus
 from mjsync.runner import Result, Runner
 
 _EPOCH = (1980, 1, 1, 0, 0, 0)
@@ -79,6 +80,13 @@ def write_recording(path: Path, runner: Runner, result: Result) -> None:
     """Rerun recording of the run: poses of every body, the leaders' ghosts, the network, and
     time series of tracking errors and efforts (see mjsync.record)."""
     from mjsync import record
+
+    record.write_recording(path, recording_input(path, runner, result))
+
+
+def recording_input(path: Path, runner: Runner, result: Result) -> Any:
+    """The run as the recording takes it (`mjsync.record.RecordingInput`)."""
+    from mjsync import record
     from mjsync.world import ghost_model
 
     world, graph = runner.world, runner.loaded.graph
@@ -105,11 +113,12 @@ def write_recording(path: Path, runner: Runner, result: Result) -> None:
         }
         if not world.plant.shared_frame:
             vehicles["extra_label"] = "channel delays tau and estimates tau_hat (s)"
+    vehicles |= _state_series(runner, result, every)
     if result.edge_trace is not None:
         layers = _trust_layers(runner, result, every)
         layers["extra_series"] |= vehicles.get("extra_series", {})
         vehicles |= layers
-    rec_in = record.RecordingInput(
+    return record.RecordingInput(
         name=recording_name(runner.loaded, path),
         model=world.model,
         frame_t=fr.t,
@@ -129,7 +138,43 @@ def write_recording(path: Path, runner: Runner, result: Result) -> None:
         effort=result.u[k],
         **vehicles,
     )
-    record.write_recording(path, rec_in)
+
+
+GREY = (150, 150, 150)
+
+
+def _state_series(runner: Runner, result: Result, every: int) -> dict[str, Any]:
+    """The recording's per-agent series beyond e and u (mjsync.record.AgentSeries): ||e_i||,
+    q_i and q_L, the consensus error e1 of (2-5) from the true states and the graph's weights,
+    and the effort bound of a `max_abs_u` check; the effort panels clipped from the start of
+    the `max_abs_u` window."""
+    from mjsync.record import _GHOST_RGB, _PALETTE, AgentSeries
+
+    L, g, k = runner.loaded, runner.loaded.graph, slice(None, None, every)
+    units, agents = list(runner.world.plant.units), result.agents
+    colors = [_PALETTE[i % len(_PALETTE)] for i in range(len(agents))]
+    q, ql = result.q[k], result.q_leaders[k]
+    e1 = consensus(q, q[:, g.senders], g.a[None], g.eoff, ql[:, g.pin_leaders], g.b[None], g.poff)
+    norm_unit = [units[0]] if units and len(set(units)) == 1 else []
+    out = [
+        AgentSeries("error_norm", "||e||", np.linalg.norm(result.error[k], axis=2), agents,
+                    colors, norm_unit),
+        AgentSeries("q", "q", q, agents, colors, units),
+        AgentSeries("q_leader", "q_L", ql, result.leaders,
+                    [_GHOST_RGB[j % len(_GHOST_RGB)] for j in range(len(result.leaders))], units),
+        AgentSeries("consensus", "e1", e1, agents, colors, units),
+    ]  # fmt: skip
+    bound = next((c.max for c in L.spec.checks if c.metric == "max_abs_u" and c.max is not None
+                  and c.relative_to is None), None)  # fmt: skip
+    if bound is not None:
+        b = np.broadcast_to(np.asarray(bound, float), (runner.m,))
+        T = float(result.t[-1]) if len(result.t) else 0.0
+        values = np.stack([np.stack([b, -b])] * 2)  # (2 times, upper | lower, m)
+        out.append(AgentSeries("effort_bound", "bound", values, ["upper", "lower"],
+                               [GREY, GREY], list(runner.world.plant.effort_units),
+                               t=np.array([0.0, T])))  # fmt: skip
+    clip = L.windows.get("max_abs_u", (0.0, 0.0))[0]
+    return {"more_series": out, "clip_before": float(clip)}
 
 
 TRUST_VIEWS = [

@@ -127,6 +127,21 @@ class GhostTrack:  # a leader's reference drawn as a translucent "ghost" copy of
 
 
 @dataclass
+class AgentSeries:
+    """One quantity of several agents (or leaders) as series ``plots/<kind>/<name>/<coord>``
+    (values (N, n, m)) or, for a norm, ``plots/<kind>/<name>`` (values (N, n)), one line each
+    in the name's colour, legend "<symbol> <name> <coord> (<unit>)"."""
+
+    kind: str  # e.g. "q"
+    symbol: str  # e.g. "q"
+    values: np.ndarray
+    names: list[str]
+    colors: list[tuple[int, int, int]]
+    units: list[str] = field(default_factory=list)  # per coordinate (or one, for a norm)
+    t: np.ndarray | None = None  # its own times (e.g. a constant bound: [0, T]); None: the run's
+
+
+@dataclass
 class RecordingInput:
     name: str  # the recording's name as the viewer lists it (app id "mjsync")
     model: mujoco.MjModel  # the composed world model holding every agent
@@ -160,6 +175,11 @@ class RecordingInput:
     recording_id: str | None = None  # None: a fresh uuid4
     units: list[str] = field(default_factory=list)  # of each coordinate ("rad"), or none
     effort_units: list[str] = field(default_factory=list)  # of each effort ("N m")
+    # more per-agent series (q and q_L, the consensus error, ||e||, the effort bound): with
+    # them, the plots are one panel per coordinate (tabs), the effort's clipped to
+    # t >= clip_before
+    more_series: list[AgentSeries] = field(default_factory=list)
+    clip_before: float = 0.0
 
 
 # --------------------------------------------------------------------------------------------
@@ -461,6 +481,42 @@ def _series_colors(base: tuple[int, int, int], m: int) -> list[list[int]]:
     return out
 
 
+def _all_series(rec_in: RecordingInput) -> list[AgentSeries]:
+    """The tracking error and the effort of every agent, then `more_series`."""
+    names = [a.name for a in rec_in.agents]
+    colors = [_PALETTE[i % len(_PALETTE)] for i in range(len(names))]
+    return [
+        AgentSeries("error", "e", np.asarray(rec_in.error), names, colors, rec_in.units),
+        AgentSeries("effort", "u", np.asarray(rec_in.effort), names, colors,
+                    rec_in.effort_units),
+        *rec_in.more_series,
+    ]  # fmt: skip
+
+
+def _series_rows(
+    one: AgentSeries, coords: Sequence[str]
+) -> tuple[list[str], list[str], list[list[int]], np.ndarray]:
+    """(entity paths, legend names, colours, values (rows, N)) of one AgentSeries, name-major:
+    a name's coordinates in its colour's shades (coordinate 0 as is, later ones lighter)."""
+    v = np.asarray(one.values, np.float64)
+    per_coord = v.ndim == 3
+    m = len(coords) if per_coord else 1
+    plots, names, colors = [], [], []
+    for name, base in zip(one.names, one.colors, strict=True):
+        shades = _series_colors(base, m)
+        for j in range(m):
+            unit = one.units[j] if j < len(one.units) and one.units[j] else ""
+            where = f"plots/{one.kind}/{_entity_part(name)}"
+            if per_coord:
+                plots.append(f"{where}/{_entity_part(coords[j])}")
+                names.append(f"{one.symbol} {name} {coords[j]}" + (f" ({unit})" if unit else ""))
+            else:
+                plots.append(where)
+                names.append(f"{one.symbol} {name}" + (f" ({unit})" if unit else ""))
+            colors.append(shades[j])
+    return plots, names, colors, v.reshape(len(v), int(np.prod(v.shape[1:]))).T
+
+
 def _leader_markers(rec_in: RecordingInput) -> dict[str, np.ndarray]:
     """World position of each leader's marker: above its ghost's base, else above its
     pinned followers' mean base."""
@@ -480,10 +536,31 @@ def _leader_markers(rec_in: RecordingInput) -> dict[str, np.ndarray]:
     return out
 
 
+_ARC_BOW = 0.2  # an edge's arc bows out from the network's centre by this share of its length
+
+
+def _arc(a: np.ndarray, b: np.ndarray, centre: np.ndarray, n: int = 16) -> np.ndarray:
+    """(n + 1, 3) points of an edge drawn as a quadratic Bezier arc from a to b, bowed in the
+    horizontal plane away from `centre`, so that edges through the middle of the network
+    (where the leader's ghost and pin lines are) curve around it."""
+    mid, d = 0.5 * (a + b), b - a
+    side = np.array([-d[1], d[0], 0.0])
+    if np.linalg.norm(side) < 1e-12:
+        return np.stack([a, b])
+    side /= np.linalg.norm(side)
+    if np.dot(side, mid - centre) < 0:
+        side = -side
+    ctrl = mid + _ARC_BOW * np.linalg.norm(d) * side
+    s = np.linspace(0.0, 1.0, n + 1)[:, None]
+    return (1 - s) ** 2 * a + 2 * (1 - s) * s * ctrl + s**2 * b
+
+
 def _network(static: _Batch, rec_in: RecordingInput) -> None:
     """Edges, pins and labelled points of agents and leaders (static)."""
     bases = {a.name: np.asarray(a.base, dtype=np.float64) for a in rec_in.agents}
-    strips = [[bases[a], bases[b]] for a, b in rec_in.edges if a in bases and b in bases]
+    centre = np.mean(list(bases.values()), axis=0) if bases else np.zeros(3)
+    strips = [_arc(bases[a], bases[b], centre) for a, b in rec_in.edges
+              if a in bases and b in bases]  # fmt: skip
     static.add_row("world/network/edges", rr.LineStrips3D(strips, radii=0.008, colors=[_EDGE_RGBA]))
     markers = _leader_markers(rec_in)
     pins = [[markers[ld], bases[f]] for ld, f in rec_in.pins if ld in markers and f in bases]
@@ -573,8 +650,9 @@ def _units(units: Sequence[str]) -> str:
 
 
 def blueprint(rec_in: RecordingInput) -> rrb.Blueprint:
-    """Default layout: 3D view framing all agents | tracking error over control effort (each
-    plot's time axis spanning the whole run)."""
+    """Default layout: 3D view framing all agents | the plots, each time axis spanning the whole
+    run: tracking error over control effort (and the extra series), or, with `more_series`,
+    one tab per coordinate of each quantity."""
     t_end = float(rec_in.t[-1]) if len(rec_in.t) else 0.0
     whole = rrb.TimeAxis(
         view_range=rrb.TimeRange(
@@ -583,19 +661,22 @@ def blueprint(rec_in: RecordingInput) -> rrb.Blueprint:
         )
     )
 
-    def view(origin: str, name: str, contents: list[str] | None = None) -> rrb.TimeSeriesView:
+    def view(origin: str, name: str, contents: list[str] | None = None, **kw: Any) -> Any:
         more = {} if contents is None else {"contents": contents}
-        return rrb.TimeSeriesView(origin=origin, name=name, axis_x=whole, **more)
+        return rrb.TimeSeriesView(origin=origin, name=name, axis_x=whole, **more, **kw)
 
-    plots: list[Any] = [
-        view("plots/error", f"{rec_in.error_label} e{_units(rec_in.units)}"),
-        view("plots/effort", f"control effort u{_units(rec_in.effort_units)}"),
-    ]
+    if rec_in.more_series:
+        plots = _coordinate_tabs(rec_in, view)
+    else:
+        plots = [
+            view("plots/error", f"{rec_in.error_label} e{_units(rec_in.units)}"),
+            view("plots/effort", f"control effort u{_units(rec_in.effort_units)}"),
+        ]
     if rec_in.extra_views:
         tabs = [view(f"plots/{o}", n) for o, n in rec_in.extra_views]
         plots.append(rrb.Tabs(*tabs, name=rec_in.extra_label))
     elif rec_in.extra_series:
-        contents = ["+ plots/**", "- plots/error/**", "- plots/effort/**"]
+        contents = ["+ plots/**", *(f"- plots/{o.kind}/**" for o in _all_series(rec_in))]
         plots.append(view("plots", rec_in.extra_label, contents))
     return rrb.Blueprint(
         rrb.Horizontal(
@@ -605,6 +686,56 @@ def blueprint(rec_in: RecordingInput) -> rrb.Blueprint:
         ),
         collapse_panels=True,
     )
+
+
+def _coordinate_tabs(rec_in: RecordingInput, view: Any) -> list[Any]:
+    """Three rows of tabs: the error per coordinate and its norm; the effort per coordinate
+    (y range from t >= clip_before, the bound drawn) and over the whole run; the other
+    quantities per coordinate."""
+    coords = rec_in.coord_names
+    kinds = {one.kind: one for one in _all_series(rec_in)}
+
+    def paths(kind: str, j: int) -> list[str]:
+        one = kinds.get(kind)
+        if one is None:
+            return []
+        return [f"+ plots/{kind}/{_entity_part(n)}/{_entity_part(coords[j])}" for n in one.names]
+
+    def unit(units: list[str], j: int) -> str:
+        return f" ({units[j]})" if j < len(units) and units[j] else ""
+
+    errors = [view("plots/error", f"e {c}{unit(rec_in.units, j)}", paths("error", j))
+              for j, c in enumerate(coords)]  # fmt: skip
+    if "error_norm" in kinds:
+        errors.append(view("plots/error_norm", "||e_i||"))
+    keep = np.asarray(rec_in.t) >= rec_in.clip_before - 1e-12
+    efforts = []
+    for j, c in enumerate(coords):
+        u = np.asarray(rec_in.effort)[keep, :, j]
+        axis = {}
+        if u.size:
+            bound = kinds.get("effort_bound")
+            lo, hi = float(u.min()), float(u.max())
+            if bound is not None:
+                b = np.asarray(bound.values)[:, :, j]
+                lo, hi = min(lo, float(b.min())), max(hi, float(b.max()))
+            pad = 0.05 * (hi - lo if hi > lo else 1.0)
+            axis = {"axis_y": rrb.ScalarAxis(range=(lo - pad, hi + pad))}
+        title = f"u {c}{unit(rec_in.effort_units, j)}, t >= {rec_in.clip_before:g} s"
+        efforts.append(view("plots", title, paths("effort", j) + paths("effort_bound", j),
+                            **axis))  # fmt: skip
+    efforts.append(view("plots", f"u, whole run{_units(rec_in.effort_units)}",
+                        ["+ plots/effort/**", "+ plots/effort_bound/**"]))  # fmt: skip
+    others = []
+    for kind, title in (("q", "q and q_L"), ("consensus", "consensus error e1 (2-5)")):
+        if kind in kinds:
+            lead = paths("q_leader", 0) and kind == "q"
+            for j, c in enumerate(coords):
+                extra = paths("q_leader", j) if lead else []
+                others.append(view("plots", f"{title} {c}{unit(rec_in.units, j)}",
+                                   paths(kind, j) + extra))  # fmt: skip
+    rows = [rrb.Tabs(*errors, name=rec_in.error_label), rrb.Tabs(*efforts, name="control effort")]
+    return rows + ([rrb.Tabs(*others, name="states")] if others else [])
 
 
 # a zoomed-out plot shows each pixel column's min and max (the envelope): the viewer's default,
@@ -635,6 +766,13 @@ def write_recording(path: Path, rec_in: RecordingInput) -> None:
     for sub, arr in rec_in.extra_series.items():
         if np.ndim(arr) not in (1, 2) or len(arr) != n_steps:
             raise ValueError(f"extra series {sub!r} must be (N,) or (N, k) with N = len(t)")
+    for one in rec_in.more_series:
+        rows = n_steps if one.t is None else len(one.t)
+        want = (rows, len(one.names), m) if np.ndim(one.values) == 3 else (rows, len(one.names))
+        if np.shape(one.values) != want:
+            raise ValueError(
+                f"series {one.kind!r} has shape {np.shape(one.values)}, expected {want}"
+            )
     path.parent.mkdir(parents=True, exist_ok=True)
 
     if path.is_file() and not path.is_symlink():
@@ -651,27 +789,21 @@ def write_recording(path: Path, rec_in: RecordingInput) -> None:
         rr.TimeColumn(TIMELINE, duration=np.asarray(rec_in.t, np.float64)).as_arrow_array()
     )
     static = _Batch()
-    values = np.concatenate(  # (2 * n_agents * m, N): error then effort, agent-major
-        [
-            np.asarray(a, np.float64).reshape(n_steps, n_agents * m).T
-            for a in (rec_in.error, rec_in.effort)
-        ]
-    )
-    names, colors, plots = [], [], []
-    for kind, symbol, units in (("error", "e", rec_in.units), ("effort", "u", rec_in.effort_units)):
-        for i, a in enumerate(rec_in.agents):
-            shades = _series_colors(_PALETTE[i % len(_PALETTE)], m)
-            for j, coord in enumerate(rec_in.coord_names):
-                plots.append(f"plots/{kind}/{_entity_part(a.name)}/{_entity_part(coord)}")
-                unit = f" ({units[j]})" if j < len(units) and units[j] else ""
-                names.append(f"{symbol} {a.name} {coord}{unit}")
-                colors.append(shades[j])
     scalars = rr.Scalars.descriptor_scalars()
-    if plots:
+    own_times = []
+    for one in _all_series(rec_in):
+        plots, names, colors, values = _series_rows(one, rec_in.coord_names)
+        into = series
+        if one.t is not None:
+            into = _Batch(
+                rr.TimeColumn(TIMELINE, duration=np.asarray(one.t, float)).as_arrow_array()
+            )
+            own_times.append(into)
         for plot, v in zip(plots, values, strict=True):
-            series.add(plot, scalars, rr.components.ScalarBatch(v).as_arrow_array())
-        lines = rr.SeriesLines(names=names, colors=colors, aggregation_policy=AGGREGATION)
-        static.split(plots, lines.as_component_batches())
+            into.add(plot, scalars, rr.components.ScalarBatch(v).as_arrow_array())
+        if plots:
+            lines = rr.SeriesLines(names=names, colors=colors, aggregation_policy=AGGREGATION)
+            static.split(plots, lines.as_component_batches())
     for sub, arr in rec_in.extra_series.items():
         v = np.asarray(arr, dtype=np.float64)
         v = v if v.ndim == 2 else v[:, None]
@@ -682,6 +814,8 @@ def write_recording(path: Path, rec_in: RecordingInput) -> None:
         column = pa.ListArray.from_arrays(offsets, rr.components.ScalarBatch(v).as_arrow_array())
         series.add(f"plots/{sub}", scalars, column)
     series.send(rec)
+    for batch in own_times:
+        batch.send(rec)
     for sub, (times, vals) in rec_in.events.items():
         sub = sub.strip("/")
         ev = _Batch(

@@ -92,8 +92,9 @@ class Result:
     failed: str | None = None  # a run-time failure (an expression not finite): when and why
     interrupted: str | None = None  # Ctrl-C: when ("interrupted at t = ... s")
     sensing: np.ndarray | None = None  # (K, 3) [t, receiver, sender] of each sensing event
-    # a law's traced per-edge state (`Law.edge_trace`) and the edge weights "a", each
-    # (T', E) at the times edge_trace_t (T',), every `record.series_every` control step
+    # a law's traced per-edge state (`Law.edge_trace`, as the step left it) and the edge
+    # weights "a", each (T', E) at the times edge_trace_t (T',), every `record.series_every`
+    # control step
     edge_trace: dict[str, np.ndarray] | None = None
     edge_trace_t: np.ndarray | None = None
     # where the law changed its edge weights so that Assumption 5.1 fails: "t = ... s: why"

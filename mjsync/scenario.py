@@ -857,12 +857,19 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
     if any(np.any(d != 0) for d in offsets.values()) and not cls.formation:
         where = "agents.offsets" if not isinstance(spec.agents, list) else "agents"
         raise fail(where, f"the {ctl.type} controller has no formation error (offsets need rise)")
+    law = cls(m, wiring(spec, graph))
     for i in names:
         try:
-            cls(m, wiring(spec, graph)).gain_row(gains[i])
+            law.gain_row(gains[i])
         except ValueError as e:
             where = f"controller.per_agent.{i}" if i in ctl.per_agent else "controller.gains"
             raise fail(where, str(e)) from None
+    try:
+        law.check_gains([gains[i] for i in names])
+    except ValueError as e:
+        raise fail(
+            "controller.per_agent" if ctl.per_agent else "controller.gains", str(e)
+        ) from None
     if cls.containment:
         try:
             graph.check_assumption_3_5()

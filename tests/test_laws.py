@@ -364,10 +364,11 @@ def reputation_equations(g, m: int, p: int, n: int) -> Callable:
         turn = g.first_update + p * g.dwell_time + (done - 1) * n * g.dwell_time
         left = g.rounds is None or done <= g.rounds
         if done == 0 or (left and ib.t >= turn - 0.5 * ib.dt):  # (5-7), Remark 5.1's severing
-            kept = {j: z for j, z in zeta.items() if not sigma[j] < g.sever_below}
+            cut = g.sever_below if done > 0 else 0.0  # a_ij(0) = 1/|N_i|
+            kept = {j: z for j, z in zeta.items() if not sigma[j] < cut}
             total = sum(kept.values())
             for j in zeta:
-                a[j] = kept[j] / total if j in kept and total > 0 else 0.0
+                a[j] = kept[j] / total if j in kept and not total <= 0 else 0.0
             done += 1
         e, ed = np.zeros(m), np.zeros(m)  # (5-2), (5-3)
         for j, w in a.items():

@@ -361,8 +361,11 @@ def test_bad_shapes_rejected(tmp_path: Path) -> None:
 def test_every_series_shows_its_envelope(small: tuple[RecordingInput, Path]) -> None:
     """Zoomed out, a plot shows each pixel column's min and max, not the average that hides a
     control switching sign every step (every series line: aggregation MinMax)."""
-    _, path = small
-    chunks = _chunks(path)
+    _assert_envelopes(_chunks(small[1]))
+
+
+def _assert_envelopes(chunks: list[rr.chunk.Chunk]) -> None:
+    """Every plotted series is a line with the MinMax aggregation."""
     plotted = {
         c.entity_path for c in chunks if c.entity_path.startswith("/plots/") and not c.is_static
     }
@@ -421,7 +424,7 @@ def test_chapter_5_layers(tmp_path) -> None:
     raw = yaml.safe_load((scenarios_dir() / "ch5_reputation.yaml").read_text())
     raw["time"]["duration"] = 3.0
     raw["metrics"], raw["checks"] = {}, [{"metric": "J", "max": 1e9}]
-    raw["controller"]["gains"]["first_update"] = 1.0
+    raw["controller"]["gains"].update(first_update=1.0, dwell_time=0.5)
     raw["localization"]["f4"] = {"error": [30, 30]}  # faulty from the start
     p = tmp_path / "ch5.yaml"
     p.write_text(yaml.safe_dump(raw))
@@ -440,3 +443,55 @@ def test_chapter_5_layers(tmp_path) -> None:
     label = _static_row(chunks, "/world/agents/f4/label")
     assert "faulty" in label["Points3D:labels"][0]
     assert "faulty" not in _static_row(chunks, "/world/agents/f1/label")["Points3D:labels"][0]
+
+
+def test_sliding_mode_recording_shows_what_a_researcher_looks_for(tmp_path) -> None:
+    """ch2_sync_smc_tuned's recording through rerun's reader: every series an envelope (MinMax),
+    two runs two recording ids, and the series of the consensus error e1, ||q_L - q_i||, q and
+    q_L, the effort bound; the default blueprint has a panel per coordinate."""
+    from mjsync.cli import main
+    from mjsync.paths import scenarios_dir
+
+    scenario = str(scenarios_dir() / "ch2_sync_smc_tuned.yaml")
+    outs = [tmp_path / "a", tmp_path / "b"]
+    for out in outs:
+        assert main(["run", scenario, "--out", str(out)]) == 0
+    rrds = [o / "recording.rrd" for o in outs]
+    ids = [RrdReader(r).recordings()[0].recording_id for r in rrds]
+    assert ids[0] != ids[1]
+    chunks = _chunks(rrds[0])
+    _assert_envelopes(chunks)
+    paths = {c.entity_path for c in chunks}
+    for i in ("f1", "f2", "f3", "f4"):
+        assert f"/plots/error_norm/{i}" in paths
+        for c in ("q1", "q2"):
+            assert {f"/plots/consensus/{i}/{c}", f"/plots/q/{i}/{c}"} <= paths
+    assert {"/plots/q_leader/L/q1", "/plots/effort_bound/upper/q1",
+            "/plots/effort_bound/lower/q2"} <= paths  # fmt: skip
+    bound = _static_row(chunks, "/plots/effort_bound/upper/q1")
+    assert bound["SeriesLines:names"] == ["bound upper q1 (N m)"]
+    assert _rows_on(chunks, "/plots/effort_bound/upper/q1", "sim_time") == 2
+
+    from mjsync.outputs import recording_input
+    from mjsync.runner import Runner
+    from mjsync.scenario import load
+
+    runner = Runner(load(scenario))
+    result = runner.run(record_frames=True)[0]
+    rec_in = recording_input(tmp_path / "c" / "recording.rrd", runner, result)
+
+    def names(node) -> list[str]:
+        own = [getattr(node, "name", None) or ""]
+        return own + [n for c in getattr(node, "contents", None) or [] for n in names(c)]
+
+    views = names(record.blueprint(rec_in).root_container)
+    for title in (
+        "e q1 (rad)",
+        "e q2 (rad)",
+        "||e_i||",
+        "u q1 (N m), t >= 0.2 s",
+        "u q2 (N m), t >= 0.2 s",
+        "q and q_L q1 (rad)",
+        "consensus error e1 (2-5) q2 (rad)",
+    ):
+        assert title in views, (title, views)

@@ -127,10 +127,11 @@ def test_report_writes_markdown_and_four_figures(built: dict) -> None:
     assert built["rc"] == 0
     out = built["out"]
     assert (out / "ch2.md").is_file()
-    for stem in ("fig2-2", "fig2-3", "fig2-4", "fig2-5"):
+    for stem in ("fig2-2", "fig2-3", "fig2-4", "fig2-5", "topology"):
         png = out / "ch2" / f"{stem}.png"
         img = mpimg.imread(png)
-        assert img.ndim == 3 and img.shape[0] > 400 and img.shape[1] > 600, img.shape
+        wide = 500 if stem == "topology" else 600  # the topology is square
+        assert img.ndim == 3 and img.shape[0] > 400 and img.shape[1] > wide, img.shape
         assert img[..., :3].var() > 0, f"{png} is blank"
         assert f"](ch2/{stem}.png)" in built["md"]  # embedded, relative to ch2.md
     assert "wrote" in built["stdout"] and "ch2.md" in built["stdout"]
@@ -349,3 +350,38 @@ def test_markdown_tables_are_well_formed(built: dict) -> None:
     for b in tables:
         widths = {len(re.split(r"(?<!\\)\|", ln)) for ln in b}  # "\|" is a | inside a cell
         assert len(widths) == 1, b
+
+
+def test_figure_panels_share_a_scale_draw_bounds_and_a_log_view(tmp_path) -> None:
+    """panel_figure: linear panels on one y range (sharey), bound lines, |y| on a log axis,
+    the time axis to t_end, one line style per follower."""
+    from matplotlib.figure import Figure
+
+    from mjsync.report import plots
+
+    t = np.linspace(0.0, 9.99, 1000)
+    small, large = np.sin(t)[:, None] * [1.0, 0.5], 30 * np.sin(t)[:, None] * [1.0, 0.5]
+    panels = [
+        plots.Panel("a", t, small, ["f1", "f2"], hlines=(2.0, -2.0)),
+        plots.Panel("b", t, large, ["f1", "f2"]),
+        plots.Panel("c", t, 1e-3 * small, ["f1", "f2"], log=True),
+    ]
+    seen: list[Figure] = []
+    orig = Figure.savefig
+
+    def keep(self: Figure, *a: object, **k: object) -> None:
+        seen.append(self)
+        orig(self, *a, **k)
+
+    Figure.savefig = keep  # type: ignore[method-assign]
+    try:
+        plots.panel_figure(tmp_path / "p.png", panels, suptitle="s", ylabel="y", sharey=True,
+                           t_end=10.0)  # fmt: skip
+    finally:
+        Figure.savefig = orig  # type: ignore[method-assign]
+    a, b, c = seen[0].axes
+    assert a.get_ylim() == b.get_ylim() and a.get_ylim()[1] >= 30
+    assert c.get_yscale() == "log" and a.get_yscale() == "linear"
+    assert a.get_xlim()[1] == 10.0
+    assert [ln.get_linestyle() for ln in a.lines[:2]] == ["-", "--"]
+    assert sorted(ln.get_ydata()[0] for ln in a.lines[2:]) == [-2.0, 2.0]  # the bound lines

@@ -90,6 +90,21 @@ def test_weights_change_on_each_agents_turn_only(tmp_path, rounds: int | None) -
     assert not res.graph_checks
 
 
+def test_no_severing_at_t_0(tmp_path) -> None:
+    """(5-7) at t = 0 gives a_ij(0) = 1/|N_i| even where a first measurement is below sigma_T
+    (severing acts at the update times only)."""
+    loaded = _variant(tmp_path, "t0", **{
+        "time.duration": 0.5, "controller.gains.sever_below": 0.3,
+        "controller.gains.first_update": 2.4, "record": {"every": 1},
+    })  # fmt: skip
+    res = Runner(loaded).run()[0]
+    g = loaded.graph
+    assert (res.edge_trace["sigma"][0] < 0.3).any()  # a trust below sigma_T at t = 0
+    np.testing.assert_array_equal(res.edge_trace["a"], np.broadcast_to(
+        1.0 / np.diff(g.eoff)[g.receivers], res.edge_trace["a"].shape))  # fmt: skip
+    assert not res.graph_checks
+
+
 def test_severing_cuts_the_faulty_agent_and_the_run_reports_assumption_5_1(tmp_path) -> None:
     loaded = _variant(tmp_path, "sever", **{
         "time.duration": 24.0, "controller.gains.first_update": 16.0,

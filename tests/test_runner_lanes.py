@@ -43,7 +43,7 @@ LANE_GAINS = {  # three lanes per law: the swept floats differ (the NN's hidden 
                     "eta_sigma": 1.0, "dwell_time": 0.05, "first_update": 0.5,
                     "reputation": "unweighted", "sever_below": 0.2},
                    {"k": 90.0, "lam": 2.0, "s": 0.5, "t_bar": 1.0, "eta_zeta": 1.0,
-                    "eta_sigma": 5.0, "dwell_time": 0.2, "first_update": 0.0}],
+                    "eta_sigma": 5.0, "dwell_time": 0.2, "first_update": 0.2}],
 }  # fmt: skip
 JITTER = {"model": "jitter", "alpha": 0.03, "beta": 0.01, "estimate": 0.028}
 
@@ -88,6 +88,8 @@ def test_each_lane_is_its_single_run(law: str, variant) -> None:
         alone = _alone(loaded, gains)
         for f in FIELDS:
             assert np.array_equal(getattr(res, f), getattr(alone, f)), (law, f)
+        for name, series in (res.edge_trace or {}).items():  # a law's traced per-edge state
+            assert np.array_equal(series, alone.edge_trace[name]), (law, name)
         assert res.steps == alone.steps and res.divergence == alone.divergence
     assert not np.array_equal(results[0].u, results[1].u)  # the lanes did differ
     if law == "delayed_pd":

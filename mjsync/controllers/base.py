@@ -90,6 +90,10 @@ class Law:
         self.wiring = wiring
 
     # -- configuration as arrays -------------------------------------------------------
+    def check_gains(self, gains: Sequence[Gains]) -> None:
+        """ValueError where the followers' gains (one per follower, in order) contradict each
+        other (none by default)."""
+
     def gain_row(self, g: Gains) -> list[float]:
         """One follower's gains as the G row (default: the model's fields in order)."""
         return [float(getattr(g, f)) for f in type(g).model_fields]

@@ -136,14 +136,15 @@ def reputation_control(t, dt, X, inbox, inbox_t, a, eoff, lead, lead_t, b, poff,
             done, rounds = S[bb, i, 0], G[bb, i, ROUNDS]
             turn = G[bb, i, TURN] + (done - 1.0) * G[bb, i, PERIOD]
             if done == 0.0 or ((rounds == 0.0 or done <= rounds) and t >= turn - 0.5 * dt):
+                cut = sigma_T if done > 0.0 else 0.0  # a_ij(0) = 1/|N_i|: no severing at t = 0
                 total = 0.0
                 for d in range(n_i):
                     o = _slot(d, C)
-                    if not S[bb, i, o + SIGMA] < sigma_T:
+                    if not S[bb, i, o + SIGMA] < cut:
                         total += S[bb, i, o + ZETA]
-                for d in range(n_i):
+                for d in range(n_i):  # a NaN total stays NaN (the run then stops on u)
                     o = _slot(d, C)
-                    keep = not S[bb, i, o + SIGMA] < sigma_T and total > 0.0
+                    keep = not S[bb, i, o + SIGMA] < cut and not total <= 0.0
                     a[bb, eoff[i] + d] = S[bb, i, o + ZETA] / total if keep else 0.0
                 S[bb, i, 0] = done + 1.0
             # (5-2)-(5-4)
@@ -190,6 +191,24 @@ class Reputation(Law):
         period = w.sensing_period_s if w.sensing_period_s is not None else w.dt_control
         t_bar = max(g.t_bar for lane in gains for g in lane)  # type: ignore[attr-defined]
         return math.floor(t_bar / period + 1e-9) + 1
+
+    def check_gains(self, gains: Sequence[Gains]) -> None:
+        """One schedule for the network: the same dwell_time, first_update and rounds for every
+        follower (the round robin), and the first update at least tau_d after t = 0."""
+        keys = ("dwell_time", "first_update", "rounds")
+        first = [getattr(gains[0], k) for k in keys] if gains else []
+        for g in gains:
+            for k, v in zip(keys, first, strict=True):
+                if getattr(g, k) != v:
+                    raise ValueError(f"{k}: one value for every follower (the round robin of the "
+                                     f"updates), got {v} and {getattr(g, k)}")  # fmt: skip
+        for g in gains[:1]:
+            assert isinstance(g, ReputationGains)
+            if g.first_update < g.dwell_time:
+                raise ValueError(
+                    f"first_update: {g.first_update:g} s is less than the dwell time "
+                    f"{g.dwell_time:g} s after t = 0 (the weights are set at t = 0)"
+                )
 
     def gain_row(self, g: Gains) -> list[float]:
         """[k .. sigma_T | rounds | first_update | dwell_time]; `gain_array` places each
@@ -250,12 +269,20 @@ class Reputation(Law):
 
     # -- the readable form -----------------------------------------------------------------
     def _layout(self, S: np.ndarray) -> tuple[int, np.ndarray]:
-        """(C, the S column of each follower edge's slot (E,))."""
+        """(C, the S column of each follower edge's slot (E,)); some follower edge exists."""
         w = self.wiring
-        assert w is not None
+        assert w is not None and w.max_in_degree > 0
         C = ((S.shape[2] - HEAD) // w.max_in_degree - VALUES) // 2
         slot = np.arange(len(w.senders)) - w.eoff[receivers(w.eoff)]
         return C, HEAD + slot * (VALUES + 2 * C)
+
+    @staticmethod
+    def _due(t: float, dt: float, G: np.ndarray, S: np.ndarray) -> np.ndarray:
+        """(B, N) bool: the followers that apply (5-7) at t (t = 0, then their turns)."""
+        done, rounds = S[..., 0], G[..., ROUNDS]
+        turn = G[..., TURN] + (done - 1.0) * G[..., PERIOD]
+        left = (rounds == 0.0) | (done <= rounds)
+        return (done == 0.0) | (left & (t >= turn - 0.5 * dt))
 
     def reference_publish(self, t, dt, X, inbox, inbox_t, a, eoff, lead, lead_t, b, poff, G, S):
         w = self.wiring
@@ -272,6 +299,12 @@ class Reputation(Law):
         assert w is not None
         m, N, E = self.m, w.n, len(w.senders)
         S = S.copy()
+        if E == 0:  # no follower edges: the leader's feedback only; the turns still count
+            S[..., 0] += self._due(t, dt, G, S)
+            e_i = consensus(X[..., :m], inbox[:, :0, :m], a, eoff, lead[..., :m], b, poff)
+            e_d = consensus(X[..., m : 2 * m], inbox[:, :0, m : 2 * m], a, eoff,
+                            lead[..., m : 2 * m], b, poff)  # fmt: skip
+            return G[..., :1] * (e_d + G[..., 1:2] * e_i), S
         C, col = self._layout(S)
         r, j = receivers(eoff), w.senders
         ln = np.arange(S.shape[0])[:, None]
@@ -306,17 +339,16 @@ class Reputation(Law):
         S[ln, r, col + SIGMA] = np.where(redo, sigma, S[ln, r, col + SIGMA])
         S[ln, r, col + OLDEST] = np.where(redo, oldest, S[ln, r, col + OLDEST])
         # (5-7)
-        done, rounds = S[..., 0], G[..., ROUNDS]
-        turn = G[..., TURN] + (done - 1.0) * G[..., PERIOD]
-        left = (rounds == 0.0) | (done <= rounds)
-        due = (done == 0.0) | (left & (t >= turn - 0.5 * dt))  # (B, N)
+        done = S[..., 0]
+        due = self._due(t, dt, G, S)
         zeta, sig = S[ln, r, col + ZETA], S[ln, r, col + SIGMA]
-        kept = ~(sig < g["sigma_T"])
+        cut = np.where(done[:, r] > 0.0, g["sigma_T"], 0.0)  # no severing at t = 0
+        kept = ~(sig < cut)
         total = np.zeros(done.shape)
         np.add.at(total, (slice(None), r), np.where(kept, zeta, 0.0))
         tot_e = total[:, r]
         with np.errstate(invalid="ignore", divide="ignore"):
-            a_new = np.where(kept & (tot_e > 0.0), zeta / tot_e, 0.0)
+            a_new = np.where(kept & ~(tot_e <= 0.0), zeta / tot_e, 0.0)
         a[...] = np.where(due[:, r], a_new, a)  # the loop's weights, as the kernel writes them
         S[..., 0] = np.where(due, done + 1.0, done)
         # (5-2)-(5-4)

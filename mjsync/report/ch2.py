@@ -5,7 +5,8 @@ NN-adaptive law (`nn_adaptive`, scenarios/ch2_sync_nn.yaml), [2, Sec. IV] slidin
 (`sliding_mode`, ch2_sync_smc.yaml) and the proposed RISE law (`rise`, ch2_sync_rise.yaml).
 `build` runs the three packaged scenarios, computes the numbers (`method_numbers`,
 `table_rows`, `rankings`, `seed_claims`: plain functions of the runs) and writes `OUT/ch2.md`
-and `OUT/ch2/fig2-{2,3,4,5}.png` (`render_markdown`, `write_figures`).
+and `OUT/ch2/fig2-{2,3,4,5}.png` with the assumed topology `OUT/ch2/topology.png`
+(`render_markdown`, `write_figures`).
 """
 
 from __future__ import annotations
@@ -26,13 +27,14 @@ from mjsync.report import Built, run_scenario
 from mjsync.report import analysis as an
 from mjsync.report.plots import Panel, panel_figure
 from mjsync.report.sweeps import SweepStatus, describe, gains_match, read_sweep_status
-from mjsync.report.text import fmt, md_table, revision, shown, this_commit
+from mjsync.report.text import columns, fmt, md_table, revision, shown, this_commit
 from mjsync.runner import Result
 from mjsync.scenario import Loaded, load
 
 CUTOFF_HZ = 25.0  # chattering: power above this frequency
 SETTLE_TOL = 0.1  # rad: settling time of max_i ||q_L - q_i||
 EFFORT_BOUND = (500.0, 150.0)  # N m, the seed's |u| <= [500, 150] on [0.2, 10] s
+NEAR_BOUND = 0.9  # an effort "near the bound" uses at least this share of it
 EFFORT_ZOOM = (6.0, 6.05)  # s: the effort figures' inset (50 control steps)
 
 
@@ -224,7 +226,7 @@ class Claim:
     figure: str
     seed: str  # what the seed's text says
     ours: str  # what our numbers say
-    agrees: bool | None  # None: a number to compare, no ordinal verdict
+    agrees: bool  # every claim gets a verdict
 
 
 def _ratio(a: float, b: float) -> float:
@@ -280,8 +282,8 @@ def seed_claims(numbers: Mapping[str, MethodNumbers]) -> list[Claim]:
             "2-4",
             "[2, Sec. IV]'s effort is near the bound |u| ≤ [500, 150] N m",
             f"[2, Sec. IV] max|u| = {fmt(smc.max_abs_u)} N m, {100 * use:.0f} % of the bound "
-            "at most (the seed's 500 N m is at the bound)",
-            None,
+            f"at most (the seed's 500 N m is at the bound; near: >= {100 * NEAR_BOUND:.0f} %)",
+            use >= NEAR_BOUND,
         )
     )
     return out
@@ -311,13 +313,24 @@ FIGURES = (  # (file stem, caption of the seed, signal, joint)
 )
 
 
+def _bound(loaded: Loaded, j: int) -> float | None:
+    """The scenario's `max_abs_u` check bound of coordinate j (None without one)."""
+    for c in loaded.spec.checks:
+        if c.metric == "max_abs_u" and c.max is not None and c.relative_to is None:
+            return float(c.max[j] if isinstance(c.max, list) else c.max)
+    return None
+
+
 def write_figures(runs: Sequence[MethodRun], folder: Path) -> list[Path]:
-    """Figs. 2-2 .. 2-5 as PNGs in `folder`: panels (a) [1], (b) [2, Sec. IV], (c) proposed,
-    one line per follower. Effort panels take their y-limits from t >= 0.2 s (the seed's
-    effort window; the start-up peak is clipped and its value noted)."""
+    """Figs. 2-2 .. 2-5 as PNGs in `folder`: panels (a) [1], (b) [2, Sec. IV], (c) proposed
+    on one y scale, one line (colour and style) per follower, the time axis to the run's end.
+    Effort panels take their y-limits from t >= 0.2 s (the seed's effort window; the start-up
+    peak is clipped and its value noted in the title) and draw the effort bound; the error
+    figures add |e| of every method on a log scale (the residuals)."""
     files = []
     for stem, caption, signal, j in FIGURES:
         panels = []
+        bound = _bound(runs[0].loaded, j) if signal == "effort" else None
         for r in runs:
             res, m = r.result, r.method
             y = res.error[:, :, j] if signal == "error" else res.u[:, :, j]
@@ -329,15 +342,25 @@ def write_figures(runs: Sequence[MethodRun], folder: Path) -> list[Path]:
                     labels=res.agents,
                     clip_before=r.loaded.windows["max_abs_u"][0] if signal == "effort" else None,
                     zoom=EFFORT_ZOOM if signal == "effort" else None,
+                    hlines=() if bound is None else (bound, -bound),
                 )
             )
         n = j + 1
         sym = f"$q_{{L,{n}}} - q_{{i,{n}}}$" if signal == "error" else f"$u_{{i,{n}}}$"
         unit = "rad" if signal == "error" else "N m"
+        if signal == "error":
+            worst = np.stack([np.abs(r.result.error[:, :, j]).max(axis=1) for r in runs], axis=1)
+            panels.append(Panel(
+                title="(d) every method: the largest |error| over the followers, log scale",
+                t=runs[0].result.t, y=worst, labels=[r.method.ref for r in runs], log=True,
+                ylabel=f"max_i |{sym}| ({unit})",
+            ))  # fmt: skip
         title = (
             f"Figure {stem[3:]}. {caption} using (a) [1], (b) [2, Section IV], and (c) the "
             f"proposed controller\n(mjsync reproduction: {sym} of followers "
-            f"{', '.join(runs[0].result.agents)})"
+            f"{', '.join(runs[0].result.agents)}"
+            + ("; dashed grey: the effort bound" if bound is not None else "")
+            + ")"
         )
         effort_start = runs[0].loaded.windows["max_abs_u"][0] if signal == "effort" else None
         files.append(
@@ -348,9 +371,61 @@ def write_figures(runs: Sequence[MethodRun], folder: Path) -> list[Path]:
                 ylabel=f"{sym} ({unit})",
                 unit=unit,
                 mark_t=effort_start,
+                sharey=True,
+                t_end=runs[0].loaded.spec.time.duration,
             )
         )
+    files.append(topology_figure(runs[0].loaded, folder / "topology.png"))
     return files
+
+
+def topology_figure(loaded: Loaded, path: Path) -> Path:
+    """The assumed Fig. 2-1, drawn from the scenario's graph: followers on a circle, each
+    leader outside it beside the first follower it pins, follower edges (arrows where one-way)
+    with their weights, pins dashed."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    g = loaded.graph
+    n = g.n
+    ang = np.pi / 2 - 2 * np.pi * np.arange(n) / max(n, 1)
+    pos = {name: np.array([np.cos(a), np.sin(a)]) for name, a in zip(g.followers, ang, strict=True)}
+    for k, leader in enumerate(g.leaders):
+        pinned = [int(i) for lk, i in zip(g.pin_leaders, g.pin_receivers, strict=True) if lk == k]
+        pos[leader] = 1.6 * pos[g.followers[pinned[0]]] if pinned else np.array([1.6, 1.6 - k])
+    fig = Figure(figsize=(5.2, 5.2), layout="constrained")
+    FigureCanvasAgg(fig)
+    ax = fig.subplots()
+    pairs = {
+        (int(j), int(i)): float(a) for j, i, a in zip(g.senders, g.receivers, g.a, strict=True)
+    }
+    for (j, i), a in pairs.items():
+        if (i, j) in pairs and i < j:
+            continue  # undirected: one line for both directions
+        p, q = pos[g.followers[j]], pos[g.followers[i]]
+        both = (i, j) in pairs
+        ax.annotate("", q, p, arrowprops={"arrowstyle": "-" if both else "-|>", "color": "0.3",
+                                            "lw": 1.2, "shrinkA": 14, "shrinkB": 14})  # fmt: skip
+        ax.text(*(0.5 * (p + q)), f"{a:g}", fontsize=8, color="0.25", ha="center",
+                va="center", bbox={"fc": "white", "ec": "none", "pad": 0.5})  # fmt: skip
+    for lk, i, b in zip(g.pin_leaders, g.pin_receivers, g.b, strict=True):
+        p, q = pos[g.leaders[int(lk)]], pos[g.followers[int(i)]]
+        ax.annotate("", q, p, arrowprops={"arrowstyle": "-|>", "color": "#c89600", "lw": 1.4,
+                                            "shrinkA": 14, "shrinkB": 14, "ls": "--"})  # fmt: skip
+        ax.text(*(0.5 * (p + q) + [0.06, 0.0]), f"b = {b:g}", fontsize=8, color="#a07800")
+    for name, xy in pos.items():
+        leader = name in g.leaders
+        ax.scatter(*xy, s=700, color="#ffd24d" if leader else "white", edgecolors="0.2", zorder=3)
+        ax.text(*xy, name, ha="center", va="center", fontsize=10, zorder=4)
+    ax.set_xlim(-1.9, 1.9)
+    ax.set_ylim(-1.9, 1.9)
+    ax.set_aspect("equal")
+    ax.set_axis_off()
+    ax.set_title("Assumed Fig. 2-1: the Chapter 2 graph (weights a_ij, pin b_i)", fontsize=9,
+                 loc="left")  # fmt: skip
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    return path
 
 
 # ------------------------------------------------------------------------- markdown
@@ -575,12 +650,20 @@ def render_markdown(
         ]
         lines += md_table(OTHER_HEADER, other_rows(others))
     lines += ["", "## Figures", ""]
-    for (stem, caption, _, _), rel in zip(FIGURES, figures, strict=True):
+    for (stem, caption, _, _), rel in zip(FIGURES, figures[: len(FIGURES)], strict=True):
         lines += [
             f"**Figure {stem[3:]}.** {caption} using (a) [1], (b) [2, Section IV], and (c) the "
             "proposed controller.",
             "",
             f"![Figure {stem[3:]}: {caption}]({rel})",
+            "",
+        ]
+    for rel in figures[len(FIGURES) :]:  # the assumed topology
+        lines += [
+            "**The network (Fig. 2-1 is not in the text; assumed, README).** Drawn from the "
+            "scenario's graph: follower edges with their weights a_ij, the pin with b_i.",
+            "",
+            f"![The assumed Fig. 2-1]({rel})",
             "",
         ]
     lines += ["## Reading the figures", "", *reading_paragraphs(numbers)]
@@ -681,7 +764,7 @@ def reading_paragraphs(numbers: Mapping[str, MethodNumbers]) -> list[str]:
         "",
     ]
     for c in seed_claims(numbers):
-        verdict = {True: "agrees", False: "**disagrees**", None: "compare"}[c.agrees]
+        verdict = "agrees" if c.agrees else "**disagrees**"
         lines.append(f"- Fig. {c.figure}, seed: {c.seed}. Ours: {c.ours}. {verdict}.")
     return lines
 
@@ -707,11 +790,8 @@ def build(out: Path, sweeps: Path) -> Built:
     md = out / "ch2.md"
     md.write_text(render_markdown(runs, numbers, hand, statuses, rel, commit, other_sweeps(sweeps)))
     lines = ["ch2: Table 2-2, seed vs ours"]
-    widths = [26, 8, 8, 7, 8, 15, 9]
-    head = ["method", "seed|u|", "ours|u|", "seed J", "ours J", "ours max|u|", "final err"]
-    lines.append("  " + " ".join(h.ljust(w) for h, w in zip(head, widths, strict=True)).rstrip())
-    for row in table_rows(numbers):
-        lines.append("  " + " ".join(c.ljust(w) for c, w in zip(row, widths, strict=True)).rstrip())
+    head = [h.replace("\\|", "|") for h in TABLE_HEADER]
+    lines += columns(head, table_rows(numbers))
     for m in METHODS:
         n = numbers[m.key]
         lines.append(

@@ -13,7 +13,7 @@ from mjsync.analyze.facts import analyze
 from mjsync.job import RunReport
 from mjsync.report import Built, run_packaged, say
 from mjsync.report.plots import Panel, panel_figure
-from mjsync.report.text import fmt, md_table, revision, shown, this_commit
+from mjsync.report.text import columns, fmt, md_table, revision, shown, this_commit
 
 RUNS = {"(5-6)": "ch5_reputation", "(5-21)": "ch5_reputation_alt",
         "(5-6), severing": "ch5_reputation_sever",
@@ -182,8 +182,8 @@ def build(out: Path, sweeps: Path) -> Built:
     md = out / "ch5.md"
     out.mkdir(parents=True, exist_ok=True)
     md.write_text("\n".join(lines))
-    printed = ["ch5: Sec. 5.6, Table 5-2 (seed | " + " | ".join(reps) + ")"]
-    printed += ["  " + "  ".join(f"{c:>12}" for c in row) for row in rows]
+    printed = ["ch5: Sec. 5.6, Table 5-2, seed vs ours"]
+    printed += columns(["cost", "seed", *[f"ours {k}" for k in reps]], rows)
     printed.append(f"  (5-21) vs (5-6), J(160, 180): {alt_pct:+.1f} % (seed +10.7 %)")
     printed.append("  wrote " + ", ".join(str(f) for f in [md, *figs]))
     return Built([md, *figs], printed)

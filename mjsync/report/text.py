@@ -69,6 +69,20 @@ def shown(path: Path) -> str:
         return str(path)
 
 
+def columns(header: Sequence[str], rows: Sequence[Sequence[str]], indent: str = "  ") -> list[str]:
+    """A table as the terminal prints it: each column as wide as its widest cell, columns
+    separated by " | ", the header underlined."""
+    widths = [max(len(str(r[k])) for r in [header, *rows]) for k in range(len(header))]
+
+    def line(cells: Sequence[str]) -> str:
+        return (
+            indent
+            + " | ".join(str(c).ljust(w) for c, w in zip(cells, widths, strict=True)).rstrip()
+        )
+
+    return [line(header), indent + "-+-".join("-" * w for w in widths), *(line(r) for r in rows)]
+
+
 def md_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> list[str]:
     out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     out += ["| " + " | ".join(r) + " |" for r in rows]
