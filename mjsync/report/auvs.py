@@ -12,7 +12,7 @@ from mjsync import metrics as met
 from mjsync.job import RunReport
 from mjsync.report import Built, run_packaged
 from mjsync.report.plots import Panel, panel_figure
-from mjsync.report.text import fmt, md_table, revision, shown, this_commit
+from mjsync.report.text import embedded, fmt, md_table, revision, shown, this_commit, write_markdown
 
 SCENARIO = "ch3_containment_auvs"
 MARKS = (0.0, 25.0, 50.0, 75.0, 100.0)  # s, labelled instants of Figs. 3-2 and 3-3
@@ -108,12 +108,10 @@ def build(out: Path, sweeps: Path) -> Built:
         "The equilibrium q* = (L_F + B)^-1 W q_L is drawn as circles, the leaders' hull "
         "projected as the black outline (docs/auv.md).",
         "",
-        *[f"![{p.stem}](auvs/{p.name})" for p in figs],
+        *embedded(figs),
         "",
     ]
-    md = out / "auvs.md"
-    out.mkdir(parents=True, exist_ok=True)
-    md.write_text("\n".join(lines))
+    md = write_markdown(out / "auvs.md", lines)
     printed = ["auvs: Sec. 3.4, ours"]
     printed += [f"  {row[0]:<48} {row[2]:>9}  {row[3]}" for row in rows]
     printed.append("  wrote " + ", ".join(str(f) for f in [md, *figs]))

@@ -26,7 +26,7 @@ from mjsync.job import RunReport
 from mjsync.paths import scenarios_dir
 from mjsync.report import Built, run_packaged, say
 from mjsync.report.plots import Panel, panel_figure
-from mjsync.report.text import fmt, md_table, revision, this_commit
+from mjsync.report.text import embedded, fmt, md_table, revision, this_commit
 from mjsync.runner import Runner
 from mjsync.scenario import load
 from mjsync.sweep import results as res
@@ -539,7 +539,7 @@ def _text(ex, arms, J, per_channel, grids, refine, refine_pc, scan, k_unstable, 
         f"{pcg.lam:g}, kappa1 = {pcg.kappa1:g}, the rule's refined optimum): J = {fmt(pc)}. "
         + _rules_text(refine, refine_pc, scan),
         "",
-        *[f"![{p.stem}](ch4/{p.name})" for p in figs],
+        *embedded(figs),
         "",
     ]
 

@@ -13,7 +13,16 @@ from mjsync.analyze.facts import analyze
 from mjsync.job import RunReport
 from mjsync.report import Built, run_packaged, say
 from mjsync.report.plots import Panel, panel_figure
-from mjsync.report.text import columns, fmt, md_table, revision, shown, this_commit
+from mjsync.report.text import (
+    columns,
+    embedded,
+    fmt,
+    md_table,
+    revision,
+    shown,
+    this_commit,
+    write_markdown,
+)
 
 RUNS = {"(5-6)": "ch5_reputation", "(5-21)": "ch5_reputation_alt",
         "(5-6), severing": "ch5_reputation_sever",
@@ -176,12 +185,10 @@ def build(out: Path, sweeps: Path) -> Built:
         "the seed's tau_d = 2.4 s, which meets the dwell time of the psi = min(lambda, k/4) "
         "reading (the one the seed evidently used) but not of Sec. 5.4's definition.",
         "",
-        *[f"![{p.stem}]({folder.name}/{p.name})" for p in figs],
+        *embedded(figs),
         "",
     ]
-    md = out / "ch5.md"
-    out.mkdir(parents=True, exist_ok=True)
-    md.write_text("\n".join(lines))
+    md = write_markdown(out / "ch5.md", lines)
     printed = ["ch5: Sec. 5.6, Table 5-2, seed vs ours"]
     printed += columns(["cost", "seed", *[f"ours {k}" for k in reps]], rows)
     printed.append(f"  (5-21) vs (5-6), J(160, 180): {alt_pct:+.1f} % (seed +10.7 %)")

@@ -83,6 +83,18 @@ def columns(header: Sequence[str], rows: Sequence[Sequence[str]], indent: str = 
     return [line(header), indent + "-+-".join("-" * w for w in widths), *(line(r) for r in rows)]
 
 
+def embedded(figs: Sequence[Path]) -> list[str]:
+    """Markdown lines showing each figure, its path relative to the report (folder/name)."""
+    return [f"![{p.stem}]({p.parent.name}/{p.name})" for p in figs]
+
+
+def write_markdown(path: Path, lines: Sequence[str]) -> Path:
+    """Write a report's lines to `path` (its folder made)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text("\n".join(lines))
+    return path
+
+
 def md_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> list[str]:
     out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     out += ["| " + " | ".join(r) + " |" for r in rows]
