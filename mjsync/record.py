@@ -16,17 +16,22 @@ Layout of the recording (timeline ``sim_time``, a duration in seconds):
 * ``world/agents/<agent>/label`` -- a labelled point at the agent's base.
 * ``world/leaders/<leader>/ghost/<body>`` -- the leader's reference as a translucent copy of an
   agent model, same scheme; ``world/leaders/<leader>/label`` is the leader marker.
-* ``world/network/edges`` -- follower-follower edges between bases; ``world/network/pins`` --
-  lines from each leader marker to its pinned followers.
+* ``world/network/edges`` -- follower-follower edges as arcs between bases, bowed away from
+  the network's centre; ``world/network/pins`` -- lines from each leader marker to its pinned
+  followers.
 * ``plots/error/<agent>/<coord>``, ``plots/effort/<agent>/<coord>`` -- ``Scalars`` columns,
   one entity per coordinate (the entity paths name agent and coordinate), styled once with a
-  static ``SeriesLines``; ``extra_series`` entries go under ``plots/<path>``, ``events`` (series
-  of isolated events, e.g. sensing) too, on their own times, drawn as ``SeriesPoints``.
+  static ``SeriesLines`` (aggregation MinMax: a zoomed-out plot is the envelope);
+  ``more_series`` (``AgentSeries``: q and q_L, the consensus error, ||e_i||, the effort bound)
+  the same way under ``plots/<kind>/...``; ``extra_series`` entries go under ``plots/<path>``,
+  ``events`` (series of isolated events, e.g. sensing) too, on their own times, drawn as
+  ``SeriesPoints``.
 
 The default blueprint (sent into the file) puts a 3D view whose eye frames the bounding box
-of every agent over all frames next to two time-series views (tracking error, control effort),
-plus a third ("other series") when ``extra_series`` is not empty, or one tab per
-``extra_views`` entry.
+of every agent over all frames next to the plots, each spanning the whole run: two views
+(tracking error, control effort), or with ``more_series`` rows of tabs, one tab per
+coordinate (the effort's y range from ``clip_before`` on, the bound drawn); plus "other
+series" when ``extra_series`` is not empty, or one tab per ``extra_views`` entry.
 
 Geometry: a small hand-written mapping from the arrays, not ``rerun-loader-mjcf``. Measured here
 (4 two-link arms + one ghost, F=500 frames, rerun-sdk 0.41.0, mujoco 4.0.1, geometry and poses
