@@ -145,7 +145,8 @@ GREY = (150, 150, 150)
 
 def _state_series(runner: Runner, result: Result, every: int) -> dict[str, Any]:
     """The recording's per-agent series beyond e and u (mjsync.record.AgentSeries): ||e_i||,
-    q_i and q_L, the consensus error e1 of (2-5) from the true states and the graph's weights,
+    q_i and q_L, the consensus error e1 of (2-5) from the true states and the edge weights of
+    each step (the graph's, or the law's trace where it writes them),
     and the effort bound of a `max_abs_u` check; the effort panels clipped from the start of
     the `max_abs_u` window."""
     from mjsync.record import _GHOST_RGB, _PALETTE, AgentSeries
@@ -154,7 +155,9 @@ def _state_series(runner: Runner, result: Result, every: int) -> dict[str, Any]:
     units, agents = list(runner.world.plant.units), result.agents
     colors = [_PALETTE[i % len(_PALETTE)] for i in range(len(agents))]
     q, ql = result.q[k], result.q_leaders[k]
-    e1 = consensus(q, q[:, g.senders], g.a[None], g.eoff, ql[:, g.pin_leaders], g.b[None], g.poff)
+    # the weights as they were: a law that writes them traces them (on the same rows)
+    a = result.edge_trace["a"] if result.edge_trace is not None else g.a[None]
+    e1 = consensus(q, q[:, g.senders], a, g.eoff, ql[:, g.pin_leaders], g.b[None], g.poff)
     norm_unit = [units[0]] if units and len(set(units)) == 1 else []
     out = [
         AgentSeries("error_norm", "||e||", np.linalg.norm(result.error[k], axis=2), agents,
