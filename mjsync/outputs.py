@@ -167,10 +167,8 @@ def _state_series(runner: Runner, result: Result, every: int) -> dict[str, Any]:
                     [_GHOST_RGB[j % len(_GHOST_RGB)] for j in range(len(result.leaders))], units),
         AgentSeries("consensus", "e1", e1, agents, colors, units),
     ]  # fmt: skip
-    bound = next((c.max for c in L.spec.checks if c.metric == "max_abs_u" and c.max is not None
-                  and c.relative_to is None), None)  # fmt: skip
-    if bound is not None:
-        b = np.broadcast_to(np.asarray(bound, float), (runner.m,))
+    b = L.effort_bound()
+    if b is not None:
         T = float(result.t[-1]) if len(result.t) else 0.0
         values = np.stack([np.stack([b, -b])] * 2)  # (2 times, upper | lower, m)
         out.append(AgentSeries("effort_bound", "bound", values, ["upper", "lower"],

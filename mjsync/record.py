@@ -486,6 +486,11 @@ def _series_colors(base: tuple[int, int, int], m: int) -> list[list[int]]:
     return out
 
 
+def _unit(units: Sequence[str], j: int) -> str:
+    """ " (<unit>)" of coordinate j, or "" without one."""
+    return f" ({units[j]})" if j < len(units) and units[j] else ""
+
+
 def _all_series(rec_in: RecordingInput) -> list[AgentSeries]:
     """The tracking error and the effort of every agent, then `more_series`."""
     names = [a.name for a in rec_in.agents]
@@ -510,14 +515,13 @@ def _series_rows(
     for name, base in zip(one.names, one.colors, strict=True):
         shades = _series_colors(base, m)
         for j in range(m):
-            unit = one.units[j] if j < len(one.units) and one.units[j] else ""
             where = f"plots/{one.kind}/{_entity_part(name)}"
             if per_coord:
                 plots.append(f"{where}/{_entity_part(coords[j])}")
-                names.append(f"{one.symbol} {name} {coords[j]}" + (f" ({unit})" if unit else ""))
+                names.append(f"{one.symbol} {name} {coords[j]}{_unit(one.units, j)}")
             else:
                 plots.append(where)
-                names.append(f"{one.symbol} {name}" + (f" ({unit})" if unit else ""))
+                names.append(f"{one.symbol} {name}{_unit(one.units, j)}")
             colors.append(shades[j])
     return plots, names, colors, v.reshape(len(v), int(np.prod(v.shape[1:]))).T
 
@@ -706,10 +710,7 @@ def _coordinate_tabs(rec_in: RecordingInput, view: Any) -> list[Any]:
             return []
         return [f"+ plots/{kind}/{_entity_part(n)}/{_entity_part(coords[j])}" for n in one.names]
 
-    def unit(units: list[str], j: int) -> str:
-        return f" ({units[j]})" if j < len(units) and units[j] else ""
-
-    errors = [view("plots/error", f"e {c}{unit(rec_in.units, j)}", paths("error", j))
+    errors = [view("plots/error", f"e {c}{_unit(rec_in.units, j)}", paths("error", j))
               for j, c in enumerate(coords)]  # fmt: skip
     if "error_norm" in kinds:
         errors.append(view("plots/error_norm", "||e_i||"))
@@ -726,7 +727,7 @@ def _coordinate_tabs(rec_in: RecordingInput, view: Any) -> list[Any]:
                 lo, hi = min(lo, float(b.min())), max(hi, float(b.max()))
             pad = 0.05 * (hi - lo if hi > lo else 1.0)
             axis = {"axis_y": rrb.ScalarAxis(range=(lo - pad, hi + pad))}
-        title = f"u {c}{unit(rec_in.effort_units, j)}, t >= {rec_in.clip_before:g} s"
+        title = f"u {c}{_unit(rec_in.effort_units, j)}, t >= {rec_in.clip_before:g} s"
         efforts.append(view("plots", title, paths("effort", j) + paths("effort_bound", j),
                             **axis))  # fmt: skip
     efforts.append(view("plots", f"u, whole run{_units(rec_in.effort_units)}",
@@ -734,10 +735,9 @@ def _coordinate_tabs(rec_in: RecordingInput, view: Any) -> list[Any]:
     others = []
     for kind, title in (("q", "q and q_L"), ("consensus", "consensus error e1 (2-5)")):
         if kind in kinds:
-            lead = paths("q_leader", 0) and kind == "q"
             for j, c in enumerate(coords):
-                extra = paths("q_leader", j) if lead else []
-                others.append(view("plots", f"{title} {c}{unit(rec_in.units, j)}",
+                extra = paths("q_leader", j) if kind == "q" else []
+                others.append(view("plots", f"{title} {c}{_unit(rec_in.units, j)}",
                                    paths(kind, j) + extra))  # fmt: skip
     rows = [rrb.Tabs(*errors, name=rec_in.error_label), rrb.Tabs(*efforts, name="control effort")]
     return rows + ([rrb.Tabs(*others, name="states")] if others else [])

@@ -366,6 +366,13 @@ class Loaded:
     def followers(self) -> tuple[str, ...]:
         return self.graph.followers
 
+    def effort_bound(self) -> np.ndarray | None:
+        """(m,) the bound on |u| of the scenario's `max_abs_u` check, or None without one."""
+        for c in self.spec.checks:
+            if c.metric == "max_abs_u" and c.max is not None and c.relative_to is None:
+                return np.broadcast_to(np.asarray(c.max, float), (self.plant.m,)).copy()
+        return None
+
     def law(self) -> Law:
         """The scenario's control law, configured with its network's wiring."""
         return CONTROLLERS[self.spec.controller.type](self.plant.m, wiring(self.spec, self.graph))
@@ -891,9 +898,13 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
     known_metrics = metric_names(plant, ctl.type)
     windows = {k: v for k, v in defaults.items() if k in known_metrics}
     instances = _instances(spec, names, known_metrics, fail)
+
     # a metric's own window first: an instance of it without a window takes that one
+    def base_of(name: str) -> str:  # the metric an instance computes (a metric: itself)
+        return instances[name].base if name in instances else name
+
     for name, ws in sorted(spec.metrics.items(), key=lambda kv: kv[0] in instances):
-        base = instances[name].base if name in instances else name
+        base = base_of(name)
         windows[name] = windows.get(base, defaults[base])
         w = ws.window
         if w is not None:
@@ -917,12 +928,11 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
                     f"checks[{k}].relative_to",
                     unknown("metric", c.relative_to, known_metrics, f"known for {plant.kind}"),
                 )
-            bases = [instances[n].base if n in instances else n for n in (c.metric, c.relative_to)]
-            if any(b in VECTOR_METRICS for b in bases):
+            if any(base_of(n) in VECTOR_METRICS for n in (c.metric, c.relative_to)):
                 raise fail(f"checks[{k}].relative_to", "a ratio of two metrics of one number each")
         for key in ("max", "min"):
             b = getattr(c, key)
-            base = instances[c.metric].base if c.metric in instances else c.metric
+            base = base_of(c.metric)
             vector_metric = base in VECTOR_METRICS
             if isinstance(b, list) and (not vector_metric or len(b) != m):
                 want = f"a list of {m} bounds" if vector_metric else "one number"

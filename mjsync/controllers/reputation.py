@@ -72,7 +72,14 @@ class ReputationGains(Gains):
 
 @numba.njit(cache=True, inline="always")
 def _slot(d, C):
+    """S column of in-edge slot d, C the ring's capacity."""
     return HEAD + d * (VALUES + 2 * C)
+
+
+@numba.njit(cache=True, inline="always")
+def _capacity(n_state, D):
+    """C of a state row of n_state columns with D slots (0 without slots)."""
+    return ((n_state - HEAD) // D - VALUES) // 2 if D > 0 else 0
 
 
 @numba.njit(LAW, cache=True)
@@ -82,7 +89,7 @@ def reputation_publish(t, dt, X, inbox, inbox_t, a, eoff, lead, lead_t, b, poff,
     m = lead.shape[2] // 3
     N = X.shape[1]
     D = G.shape[2] - G_IDS
-    C = ((S.shape[2] - HEAD) // D - VALUES) // 2 if D > 0 else 0
+    C = _capacity(S.shape[2], D)
     for bb in range(X.shape[0]):
         for i in range(N):
             for j in range(2 * N):
@@ -101,7 +108,7 @@ def reputation_control(t, dt, X, inbox, inbox_t, a, eoff, lead, lead_t, b, poff,
     N = X.shape[1]
     E = eoff[N]
     D = G.shape[2] - G_IDS
-    C = ((S.shape[2] - HEAD) // D - VALUES) // 2 if D > 0 else 0
+    C = _capacity(S.shape[2], D)
     for bb in range(X.shape[0]):
         for i in range(N):
             k, lam, s, t_bar = G[bb, i, 0], G[bb, i, 1], G[bb, i, 2], G[bb, i, 3]
@@ -255,7 +262,7 @@ class Reputation(Law):
         S = super().initial_state(gains, rngs)
         D, C = self.wiring.max_in_degree, self.window(gains)  # type: ignore[union-attr]
         for d in range(D):
-            o = HEAD + d * (VALUES + 2 * C)
+            o = _slot(d, C)
             S[..., o + SIGMA] = S[..., o + ZETA] = 1.0
             S[..., o + LAST] = NEVER
             S[..., o + OLDEST] = np.inf
@@ -272,9 +279,9 @@ class Reputation(Law):
         """(C, the S column of each follower edge's slot (E,)); some follower edge exists."""
         w = self.wiring
         assert w is not None and w.max_in_degree > 0
-        C = ((S.shape[2] - HEAD) // w.max_in_degree - VALUES) // 2
+        C = _capacity(S.shape[2], w.max_in_degree)
         slot = np.arange(len(w.senders)) - w.eoff[receivers(w.eoff)]
-        return C, HEAD + slot * (VALUES + 2 * C)
+        return C, _slot(slot, C)
 
     @staticmethod
     def _due(t: float, dt: float, G: np.ndarray, S: np.ndarray) -> np.ndarray:

@@ -313,14 +313,6 @@ FIGURES = (  # (file stem, caption of the seed, signal, joint)
 )
 
 
-def _bound(loaded: Loaded, j: int) -> float | None:
-    """The scenario's `max_abs_u` check bound of coordinate j (None without one)."""
-    for c in loaded.spec.checks:
-        if c.metric == "max_abs_u" and c.max is not None and c.relative_to is None:
-            return float(c.max[j] if isinstance(c.max, list) else c.max)
-    return None
-
-
 def write_figures(runs: Sequence[MethodRun], folder: Path) -> list[Path]:
     """Figs. 2-2 .. 2-5 as PNGs in `folder`: panels (a) [1], (b) [2, Sec. IV], (c) proposed
     on one y scale, one line (colour and style) per follower, the time axis to the run's end.
@@ -330,7 +322,8 @@ def write_figures(runs: Sequence[MethodRun], folder: Path) -> list[Path]:
     files = []
     for stem, caption, signal, j in FIGURES:
         panels = []
-        bound = _bound(runs[0].loaded, j) if signal == "effort" else None
+        bounds = runs[0].loaded.effort_bound() if signal == "effort" else None
+        bound = None if bounds is None else float(bounds[j])
         for r in runs:
             res, m = r.result, r.method
             y = res.error[:, :, j] if signal == "error" else res.u[:, :, j]
