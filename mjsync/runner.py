@@ -23,6 +23,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+import mujoco
 import numpy as np
 from numba import NumbaExperimentalFeatureWarning
 
@@ -35,7 +36,7 @@ from mjsync.expr import ExprError
 from mjsync.graph import GraphError
 from mjsync.loop import kernel as K
 from mjsync.loop.arrays import LawArgs, Net, Rec, Sim, keep_lanes
-from mjsync.loop.ffi import LaneMemory, mj_step_address
+from mjsync.loop.ffi import LaneMemory, mj_address
 from mjsync.loop.hooks import (
     STAGES,
     Disturbance,
@@ -341,9 +342,11 @@ class Runner:
         self.qadr, self.dadr = _i64(self.world.qadr), _i64(self.world.dadr)
         act = _i64(self.world.act)
         model = self.world.model
+        split = model.opt.integrator != mujoco.mjtIntegrator.mjINT_RK4
         self._sim = Sim(
-            model._address, mj_step_address(), model.nq, model.nv, model.nu,
-            self.memory.table, _i64(np.arange(B)), self.qadr, self.dadr, act,
+            model._address, mj_address("mj_step"), mj_address("mj_step1"), mj_address("mj_step2"),
+            split, model.nq, model.nv, model.nu, model.nbody, self.memory.table,
+            _i64(np.arange(B)), self.qadr, self.dadr, act,
         )  # fmt: skip
         # the network
         F = 2 * m + self.law.n_published

@@ -42,7 +42,7 @@ def test_hook_applies_minus_j_transpose_of_the_wrench(tmp_path) -> None:
     k0 = 7  # control step 7: t = 0.007 s
     fdata, idata = hook.data(k0, k0 + 1)
     u = np.zeros((2, 6))
-    hook.kernel(0, 0, 0.0, 0, d.qpos, d.qvel, d.qfrc_applied, 0, u, fdata, idata)
+    hook.kernel(0, 0, 0.0, 0, d.qpos, d.qvel, d.qfrc_applied, d.xmat.ravel(), 0, u, fdata, idata)
     t = k0 * runner.loaded.spec.time.dt
     draws = hook.draws[k0]  # one stream per agent and entry with rand(): (a1, 2), (a1, 4), ...
     for i, slot in enumerate(runner.world.agents):

@@ -7,6 +7,7 @@ from __future__ import annotations
 import dataclasses
 from typing import ClassVar
 
+import mujoco
 import numba
 import numpy as np
 import pytest
@@ -16,15 +17,17 @@ from mjsync.channels.base import ChannelModel, ChannelSpec
 from mjsync.channels.ideal import IdealSpec
 from mjsync.loop.abi import CHANNEL, HOOK
 from mjsync.loop.hooks import EffortBound, Hook, Stage, StopAt
+from mjsync.plants import PLANTS
 from mjsync.runner import KernelError, Runner
 from mjsync.scenario import load
+from mjsync.world import INTEGRATORS
 from tests.conftest import SHORT
 
 # -------------------------------------------------------------- a compiled part that raises
 
 
 @numba.njit(HOOK, cache=True)
-def _raise_late(k, j, t, lane, qpos, qvel, qfrc, nbad, u, fdata, idata):
+def _raise_late(k, j, t, lane, qpos, qvel, qfrc, xmat, nbad, u, fdata, idata):
     if t > 0.1:
         raise ValueError("hook failed")
     return 0
@@ -119,3 +122,31 @@ def test_a_bad_acceleration_names_the_agent_mujoco_flagged(variant, tmp_path, mo
     res = Runner(load(p)).run()[0]
     assert res.divergence is not None, "expected a divergence"
     assert res.divergence.agent == "f3" and "non-finite acceleration" in res.divergence.reason
+
+
+# -------------------------------------------------------------- the split physics step
+
+
+@pytest.mark.parametrize("integrator", ["Euler", "implicitfast", "implicit"])
+@pytest.mark.parametrize("kind", sorted(PLANTS))
+def test_split_step_is_mj_step_to_the_bit(kind: str, integrator: str) -> None:
+    """The kernel steps mj_step1, its before_substep hooks, mj_step2 (not RK4): that is
+    mj_step, bit for bit, for every plant at random states, controls and applied forces."""
+    plant = PLANTS[kind]
+    model = plant.spec(plant.default_params()).compile()
+    model.opt.integrator = INTEGRATORS[integrator]
+    rng = np.random.default_rng(4)
+    q0, qd0 = rng.uniform(-1, 1, model.nq), rng.uniform(-1, 1, model.nv)
+    whole, split = mujoco.MjData(model), mujoco.MjData(model)
+    for d in (whole, split):
+        d.qpos[:], d.qvel[:] = q0, qd0
+    for _ in range(50):
+        ctrl, frc = rng.uniform(-50, 50, model.nu), rng.uniform(-5, 5, model.nv)
+        whole.ctrl[:] = split.ctrl[:] = ctrl
+        whole.qfrc_applied[:] = frc
+        mujoco.mj_step(model, whole)
+        mujoco.mj_step1(model, split)
+        split.qfrc_applied[:] = frc  # where the kernel's before_substep hooks write
+        mujoco.mj_step2(model, split)
+    assert np.array_equal(whole.qpos, split.qpos) and np.array_equal(whole.qvel, split.qvel)
+    assert not np.array_equal(whole.qpos, q0)

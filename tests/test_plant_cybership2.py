@@ -81,7 +81,7 @@ def test_mujoco_acceleration_is_the_seeds_model() -> None:
         data = mujoco.MjData(model)
         qadr = np.array([[model.jnt_qposadr[model.joint(j).id] for j in plant.joints]])
         dadr = np.array([[model.jnt_dofadr[model.joint(j).id] for j in plant.joints]])
-        hook = Hydrodynamics([p], qadr, dadr)
+        hook = Hydrodynamics([p], dadr, model.dof_bodyid[dadr[:, 2]])
         fdata, idata = hook.data(0, 1)
         for _ in range(3):
             q = rng.uniform([-20, -20, -12], [20, 20, 12])
@@ -91,8 +91,9 @@ def test_mujoco_acceleration_is_the_seeds_model() -> None:
             data.qpos[qadr[0]], data.qvel[dadr[0]], data.ctrl[:] = q, qd, u
             data.qfrc_applied[:] = 0.0
             data.qfrc_applied[dadr[0]] = -d  # as the disturbance hook applies d
-            code = hook.kernel(0, 0, 0.0, 0, data.qpos, data.qvel, data.qfrc_applied, 0,
-                               u[None].copy(), fdata, idata)  # fmt: skip
+            mujoco.mj_kinematics(model, data)  # xmat of q, as after the kernel's mj_step1
+            code = hook.kernel(0, 0, 0.0, 0, data.qpos, data.qvel, data.qfrc_applied,
+                               data.xmat.ravel(), 0, u[None].copy(), fdata, idata)  # fmt: skip
             assert code == 0
             mujoco.mj_forward(model, data)
             ref = earth_fixed_acceleration(p, q, qd, u, d)
@@ -123,7 +124,7 @@ def test_body_frame_terms_are_the_seeds() -> None:
         np.testing.assert_allclose(c.damping_matrix(nu), D, rtol=1e-13, atol=1e-13)
         ref = np.linalg.solve(M, tau - C @ nu - D @ nu)
         np.testing.assert_allclose(c.acceleration(nu, tau), ref, rtol=1e-12)
-        ship = Hydrodynamics([p], np.zeros((1, 3), int), np.zeros((1, 3), int)).fdata
+        ship = Hydrodynamics([p], np.zeros((1, 3), int), np.zeros(1, int)).fdata
         np.testing.assert_allclose(
             np.array(damping_times(ship, 0, nu[0], nu[1], nu[2])), D @ nu, rtol=1e-13
         )

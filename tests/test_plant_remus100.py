@@ -110,8 +110,8 @@ def test_mujoco_acceleration_is_the_model() -> None:
             data.ctrl[[model.actuator(a).id for a in plant.actuators]] = u
             data.qfrc_applied[:] = 0.0
             data.qfrc_applied[dadr[0]] = -d
-            assert hook.kernel(0, 0, 0.0, 0, data.qpos, data.qvel, data.qfrc_applied, 0,
-                               u[None].copy(), fdata, idata) == 0  # fmt: skip
+            assert hook.kernel(0, 0, 0.0, 0, data.qpos, data.qvel, data.qfrc_applied,
+                               data.xmat.ravel(), 0, u[None].copy(), fdata, idata) == 0  # fmt: skip
             mujoco.mj_forward(model, data)
             R, Ti = rot(*eta[3:]), t_inv(eta[3], eta[4])
             nu = np.concatenate([R.T @ eta_d[:3], Ti @ eta_d[3:]])

@@ -37,9 +37,8 @@ def test_mujoco_acceleration_is_the_seeds_equation(row) -> None:
         x, xd, u = rng.uniform(-3, 3, 2), rng.uniform(-20, 20, 2), rng.uniform(-500, 500, 2)
         data.qpos[:], data.qvel[:], data.ctrl[:] = x, xd, u
         data.qfrc_applied[:] = 0.0
-        _kappa_terms(
-            0, 0, 0.0, 0, data.qpos, data.qvel, data.qfrc_applied, 0, u[None], fdata, idata
-        )
+        mj = (data.qpos, data.qvel, data.qfrc_applied, data.xmat.ravel())
+        _kappa_terms(0, 0, 0.0, 0, *mj, 0, u[None], fdata, idata)
         mujoco.mj_forward(model, data)
         want = seed_equation(x, xd, u, kappa, v1, v2)
         np.testing.assert_allclose(data.qacc, want, rtol=1e-12, atol=1e-9)

@@ -22,10 +22,13 @@ CHANNEL (t, k, lo, hi, hist, hist_t, head, count, edges, senders, params, draws,
     draws (K, len(edges), n_draws) this chunk's per-step numbers of the links (random draws,
     delays; row k: this control step); state (B, len(edges), n_state).
 
-HOOK (k, j, t, lane, qpos, qvel, qfrc, nbad, u, fdata, idata) -> int64
+HOOK (k, j, t, lane, qpos, qvel, qfrc, xmat, nbad, u, fdata, idata) -> int64
     k control step and j physics step within the chunk, t the time, lane the lane's index in
     the batch as built (stable when stopped lanes are dropped), qpos/qvel/qfrc the lane's MjData
-    arrays, nbad its count of MuJoCo bad-acceleration warnings, u (N, m) the lane's control,
+    arrays, xmat (nbody * 9,) its bodies' orientations (row-major 3x3; those of this qpos in a
+    before_substep hook of a model the kernel split-steps, i.e. any but RK4's; otherwise of
+    the previous physics step's start), nbad its count of MuJoCo bad-acceleration warnings,
+    u (N, m) the lane's control,
     fdata (rows, cols) / idata (n,) the hook's own data. Returns 0 to go on, a code > 0 to
     stop the lane (read after the law and after the physics steps, not before a physics step).
     An exception raised in any of these functions fails the run (`runner.KernelError`).
@@ -52,7 +55,7 @@ LAW = types.void(
     f8, f8, f8_3, f8_3, f8_2, f8_2, i8_1, f8_3, f8_2, f8_2, i8_1, f8_3, f8_3, i8_1, f8_3
 )
 CHANNEL = types.void(f8, i8, i8, i8, f8_4, f8_1, i8, i8, i8_1, i8_1, f8_2, f8_3, f8_3, f8_3, f8_2)
-HOOK = i8(i8, i8, f8, i8, f8_1, f8_1, f8_1, i8, f8_2, f8_2, i8_1)
+HOOK = i8(i8, i8, f8, i8, f8_1, f8_1, f8_1, f8_1, i8, f8_2, f8_2, i8_1)
 
 
 class Compiled(types.WrapperAddressProtocol):

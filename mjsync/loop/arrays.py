@@ -17,10 +17,14 @@ class Sim(NamedTuple):
 
     model: int  # mjModel* address
     step: int  # address of mj_step
+    step1: int  # of mj_step1 and mj_step2
+    step2: int
+    split: bool  # each physics step as mj_step1, the before_substep hooks, mj_step2 (not RK4)
     nq: int
     nv: int
     nu: int
-    lanes: np.ndarray  # (B, 6) int64: each lane's MjData addresses (ffi.LaneMemory columns)
+    nbody: int
+    lanes: np.ndarray  # (B, 7) int64: each lane's MjData addresses (ffi.LaneMemory columns)
     lane_id: np.ndarray  # (B,) each lane's index in the batch as built
     qadr: np.ndarray  # (N, m) the plants' coordinate maps: qpos addresses
     dadr: np.ndarray  # (N, m) dof addresses

@@ -1,10 +1,11 @@
 """MuJoCo from compiled code: `mj_step` by function pointer, MjData memory by address.
 
 The loop kernel (`mjsync.loop.kernel`) steps every lane's MjData itself instead of returning to
-Python for each `mujoco.mj_step`. It gets the address of libmujoco's `mj_step` (the library the
-Python bindings loaded), the `mjModel*` / `mjData*` addresses (`MjModel._address`), and the
-addresses of the MjData arrays it reads and writes. The addresses are run-time arguments, never
-constants baked into the machine code, so the compiled kernel can be cached on disk.
+Python for each `mujoco.mj_step`. It gets the addresses of libmujoco's `mj_step`, `mj_step1` and
+`mj_step2` (the library the Python bindings loaded), the `mjModel*` / `mjData*` addresses
+(`MjModel._address`), and the addresses of the MjData arrays it reads and writes. The addresses
+are run-time arguments, never constants baked into the machine code, so the compiled kernel can
+be cached on disk.
 
 Only valid while the MjModel / MjData objects live: `LaneMemory` keeps them referenced.
 """
@@ -28,13 +29,14 @@ from numba.np.arrayobj import make_array, populate_array
 BADQACC = int(mujoco.mjtWarning.mjWARN_BADQACC)
 
 # columns of LaneMemory.table
-DATA, QPOS, QVEL, QFRC, CTRL, NBAD = range(6)
-N_COLUMNS = 6
+DATA, QPOS, QVEL, QFRC, CTRL, NBAD, XMAT = range(7)
+N_COLUMNS = 7
 
 
 @cache
-def mj_step_address() -> int:
-    """Address of `void mj_step(const mjModel*, mjData*)` in the libmujoco the bindings use."""
+def mj_address(name: str) -> int:
+    """Address of `void name(const mjModel*, mjData*)` (mj_step, mj_step1, mj_step2) in the
+    libmujoco the bindings use."""
     folder = os.path.dirname(mujoco.__file__)
     libs = sorted(glob.glob(os.path.join(folder, "libmujoco.so*")))
     libs += sorted(glob.glob(os.path.join(folder, "libmujoco*.dylib")))
@@ -42,12 +44,13 @@ def mj_step_address() -> int:
     if not libs:
         raise RuntimeError(f"libmujoco not found next to the mujoco package ({folder})")
     lib = ctypes.CDLL(libs[0])  # already loaded by the bindings: the same handle
-    return int(ctypes.cast(lib.mj_step, ctypes.c_void_p).value)
+    return int(ctypes.cast(getattr(lib, name), ctypes.c_void_p).value)
 
 
 @intrinsic
-def call_mj_step(typingctx, fn, model, data):
-    """mj_step(model, data) through the function pointer `fn` (all three int64 addresses)."""
+def call_mj(typingctx, fn, model, data):
+    """fn(model, data) through the function pointer `fn` (mj_step, mj_step1 or mj_step2; all
+    three int64 addresses)."""
     sig = types.void(types.int64, types.int64, types.int64)
 
     def codegen(context, builder, signature, args):
@@ -100,7 +103,7 @@ def load_i32(typingctx, addr):
 @dataclass
 class LaneMemory:
     """Addresses of B MjData, one row per lane: (data, qpos, qvel, qfrc_applied, ctrl, the
-    bad-acceleration warning counter), int64 (B, 6). Keeps model and datas alive."""
+    bad-acceleration warning counter, xmat), int64 (B, 7). Keeps model and datas alive."""
 
     model: mujoco.MjModel
     datas: list[mujoco.MjData]
@@ -110,7 +113,7 @@ class LaneMemory:
     def of(cls, model: mujoco.MjModel, datas: list[mujoco.MjData]) -> LaneMemory:
         rows = []
         for d in datas:
-            for arr in (d.qpos, d.qvel, d.qfrc_applied, d.ctrl):
+            for arr in (d.qpos, d.qvel, d.qfrc_applied, d.ctrl, d.xmat):
                 if not (arr.flags.c_contiguous and arr.dtype == np.float64):
                     raise RuntimeError("MjData arrays are expected contiguous float64")
             nbad = d.warning.number.ctypes.data + BADQACC * d.warning.number.strides[0]
@@ -122,6 +125,7 @@ class LaneMemory:
                     d.qfrc_applied.ctypes.data,
                     d.ctrl.ctypes.data,
                     nbad,
+                    d.xmat.ctypes.data,
                 ]
             )
         table = np.array(rows, dtype=np.int64).reshape(len(datas), N_COLUMNS)

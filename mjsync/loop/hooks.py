@@ -78,7 +78,7 @@ class Hook:
 
 # -------------------------------------------------------------------------- disturbance
 @numba.njit(HOOK, cache=True)
-def _disturb(k, j, t, lane, qpos, qvel, qfrc, nbad, u, fdata, idata):
+def _disturb(k, j, t, lane, qpos, qvel, qfrc, xmat, nbad, u, fdata, idata):
     """qfrc[dadr] = -d(t): idata = [dadr (N*m) | column of fdata per agent (N), -1: none]."""
     nm = u.shape[0] * u.shape[1]
     m = u.shape[1]
@@ -171,7 +171,7 @@ def _groups(cols: np.ndarray) -> list[tuple[int, slice | np.ndarray]]:
 
 # -------------------------------------------------------------------------- divergence
 @numba.njit(HOOK, cache=True)
-def _finite_u(k, j, t, lane, qpos, qvel, qfrc, nbad, u, fdata, idata):
+def _finite_u(k, j, t, lane, qpos, qvel, qfrc, xmat, nbad, u, fdata, idata):
     for i in range(u.shape[0]):
         for c in range(u.shape[1]):
             if not math.isfinite(u[i, c]):
@@ -180,7 +180,7 @@ def _finite_u(k, j, t, lane, qpos, qvel, qfrc, nbad, u, fdata, idata):
 
 
 @numba.njit(HOOK, cache=True)
-def _state_bound(k, j, t, lane, qpos, qvel, qfrc, nbad, u, fdata, idata):
+def _state_bound(k, j, t, lane, qpos, qvel, qfrc, xmat, nbad, u, fdata, idata):
     """1: MuJoCo flagged a bad acceleration; 2: |q| or |q'| beyond fdata[0, 0] (or not finite).
     idata = [qadr (N*m) | dadr (N*m)]."""
     if nbad > 0:
@@ -243,7 +243,7 @@ class StateBound(Hook):
 
 # -------------------------------------------------------------------------- effort bounds
 @numba.njit(HOOK, cache=True)
-def _effort(k, j, t, lane, qpos, qvel, qfrc, nbad, u, fdata, idata):
+def _effort(k, j, t, lane, qpos, qvel, qfrc, xmat, nbad, u, fdata, idata):
     """fdata = [[t1, t2, bounds...]]; idata = [0]: entry-wise |u_i,c| <= bound_c (code 1 + c of the
     first coordinate over), idata = [1]: ||u_i|| <= bound (code 1). Only for t in [t1, t2]."""
     if not (fdata[0, 0] <= t <= fdata[0, 1]):
@@ -309,7 +309,7 @@ class EffortBound(Hook):
 
 # -------------------------------------------------------------------------- stop at a time
 @numba.njit(HOOK, cache=True)
-def _stop_at(k, j, t, lane, qpos, qvel, qfrc, nbad, u, fdata, idata):
+def _stop_at(k, j, t, lane, qpos, qvel, qfrc, xmat, nbad, u, fdata, idata):
     """Stop when t >= fdata[0, 0], the lanes listed in idata (all when idata is [-1])."""
     if t < fdata[0, 0]:
         return 0

@@ -13,7 +13,12 @@ One control step (time t = k * dt_control):
                 channels
     control     u (B, N, m) from own rows and inbox rows only; u recorded
     hooks       after_control (may stop a lane), then per lane: ctrl = u, and per physics step:
-                before_substep hooks (generalized forces), mj_step; then after_step hooks
+                mj_step1, the before_substep hooks (generalized forces), mj_step2 (`sim.split`;
+                with RK4, which cannot be split: the hooks, then mj_step); then after_step hooks
+
+Split, the hooks see MuJoCo's kinematics of the state they act on (xmat: the bodies'
+orientations, which spares a plant its own sine and cosine); mj_step1 then mj_step2 is mj_step
+(MuJoCo's documented split), and no hook reads what mj_step1 computes except xmat.
 
 The kernel returns after the control step in which any lane stopped, so that the driver
 (`mjsync.runner`) can turn the stop codes into reasons and drop the lane. Named tuples bundle
@@ -29,7 +34,7 @@ from __future__ import annotations
 
 import numba
 
-from mjsync.loop.ffi import CTRL, DATA, NBAD, QFRC, QPOS, QVEL, call_mj_step, f8_view, load_i32
+from mjsync.loop.ffi import CTRL, DATA, NBAD, QFRC, QPOS, QVEL, XMAT, call_mj, f8_view, load_i32
 
 # ring: [head, count, size] of the followers' history, then the same for the leaders'
 HEAD, COUNT, SIZE, LHEAD, LCOUNT, LSIZE = range(6)
@@ -149,11 +154,11 @@ def communicate_and_control(t, kk, dt_c, m, net, law, chans, lead_row):
 
 
 @numba.njit(cache=True, _nrt=False)
-def _hooks(hs, kk, j, t, lane, qpos, qvel, qfrc, nbad, u):
+def _hooks(hs, kk, j, t, lane, qpos, qvel, qfrc, xmat, nbad, u):
     """Run hooks in order; (index, code) of the first that stops the lane, else (-1, 0)."""
     for h in range(len(hs)):
         fn, fdata, idata = hs[h]
-        code = fn(kk, j, t, lane, qpos, qvel, qfrc, nbad, u, fdata, idata)
+        code = fn(kk, j, t, lane, qpos, qvel, qfrc, xmat, nbad, u, fdata, idata)
         if code != 0:
             return h, code
     return -1, 0
@@ -168,6 +173,7 @@ def run_chunk(k0, k1, timing, sim, net, law, chans, hooks, rec, leaders, loc, se
     Returns the next k: k1, or earlier when a lane stopped (rec's stop rows say which)."""
     dt, dt_c, n_sub = timing
     model, step_fn, nq, nv, nu = sim.model, sim.step, sim.nq, sim.nv, sim.nu
+    step1, step2, split, nx = sim.step1, sim.step2, sim.split, 9 * sim.nbody
     lanes, lane_id, act = sim.lanes, sim.lane_id, sim.act
     X, U = net.X, law.U
     before, after_control, after_step = hooks
@@ -211,7 +217,8 @@ def run_chunk(k0, k1, timing, sim, net, law, chans, hooks, rec, leaders, loc, se
             qpos = f8_view(lanes[b, QPOS], nq)
             qvel = f8_view(lanes[b, QVEL], nv)
             qfrc = f8_view(lanes[b, QFRC], nv)
-            h, code = _hooks(after_control, kk, kk * n_sub, t, lid, qpos, qvel, qfrc,
+            xmat = f8_view(lanes[b, XMAT], nx)
+            h, code = _hooks(after_control, kk, kk * n_sub, t, lid, qpos, qvel, qfrc, xmat,
                              load_i32(lanes[b, NBAD]), U[b])  # fmt: skip
             if code != 0:
                 stop[lid, 0], stop[lid, 1], stop[lid, 2], stop[lid, 3] = k, AFTER_CONTROL, h, code
@@ -224,18 +231,21 @@ def run_chunk(k0, k1, timing, sim, net, law, chans, hooks, rec, leaders, loc, se
             qpos = f8_view(lanes[b, QPOS], nq)
             qvel = f8_view(lanes[b, QVEL], nv)
             qfrc = f8_view(lanes[b, QFRC], nv)
+            xmat = f8_view(lanes[b, XMAT], nx)
             ctrl = f8_view(lanes[b, CTRL], nu)
             for i in range(N):
                 for c in range(m):
                     ctrl[act[i, c]] = U[b, i, c]
             for sub in range(n_sub):
                 j = kk * n_sub + sub
-                _hooks(before, kk, j, (k * n_sub + sub) * dt, lid, qpos, qvel, qfrc,
+                if split:
+                    call_mj(step1, model, lanes[b, DATA])
+                _hooks(before, kk, j, (k * n_sub + sub) * dt, lid, qpos, qvel, qfrc, xmat,
                        load_i32(lanes[b, NBAD]), U[b])  # fmt: skip
-                call_mj_step(step_fn, model, lanes[b, DATA])
+                call_mj(step2 if split else step_fn, model, lanes[b, DATA])
                 steps[lid] += 1
             h, code = _hooks(after_step, kk, kk * n_sub + n_sub - 1, t, lid, qpos, qvel, qfrc,
-                             load_i32(lanes[b, NBAD]), U[b])  # fmt: skip
+                             xmat, load_i32(lanes[b, NBAD]), U[b])  # fmt: skip
             if code != 0:
                 stop[lid, 0], stop[lid, 1], stop[lid, 2], stop[lid, 3] = k, AFTER_STEP, h, code
                 stopped[b] = True

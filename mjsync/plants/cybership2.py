@@ -17,8 +17,9 @@ How MuJoCo carries it. MuJoCo's translational mass is one number per body, so sw
 added mass than surge's (and the centre-of-gravity coupling m23) cannot be a body's inertia.
 The body holds the rigid-body part only, with its centre of mass on the yaw axis, so MuJoCo's
 mass matrix is Mj = diag(m, m, Iz) and its bias forces are zero. Before every physics step
-the hook `Hydrodynamics` reads q, q', the control u' and the generalized force f already
-applied (the disturbance, -d'), computes the model's acceleration
+the hook `Hydrodynamics` reads q, q', the hull's orientation J(psi) (MuJoCo's xmat of this
+state: the kernel runs it between mj_step1 and mj_step2), the control u' and the generalized
+force f already applied (the disturbance, -d'), computes the model's acceleration
 
     q'' = J nu' + J' nu,   nu' = M^-1 (J^T (u' + f) - C(nu) nu - D(nu) nu),   nu = J^T q'
 
@@ -40,7 +41,6 @@ Nrv -0.130 N s^2 m, Nr 1.90 N m s, Nvr 0.080 N s^2 m, Nrr 0.75 N m s^2.
 
 from __future__ import annotations
 
-import math
 from typing import TYPE_CHECKING, ClassVar
 
 import numba
@@ -119,15 +119,14 @@ def damping_times(f, i, u, v, r):
 
 
 @numba.njit(HOOK, cache=True)
-def _planar_hydrodynamics(k, j, t, lane, qpos, qvel, qfrc, nbad, u, fdata, idata):
+def _planar_hydrodynamics(k, j, t, lane, qpos, qvel, qfrc, xmat, nbad, u, fdata, idata):
     """qfrc = Mj q''_model - u' for every ship (module docstring). fdata: one row per ship
-    (DAMP, CRAFT); idata = [qadr (N*3) | dadr (N*3)]."""
+    (DAMP, CRAFT); idata = [dadr (N*3) | hull body id (N)]; J(psi) from the hull's xmat."""
     n_ag = u.shape[0]
     for i in range(n_ag):
-        psi = qpos[idata[3 * i + 2]]
-        b = 3 * n_ag + 3 * i
-        d0, d1, d2 = idata[b], idata[b + 1], idata[b + 2]
-        c, s = math.cos(psi), math.sin(psi)
+        d0, d1, d2 = idata[3 * i], idata[3 * i + 1], idata[3 * i + 2]
+        r9 = 9 * idata[3 * n_ag + i]
+        c, s = xmat[r9], xmat[r9 + 3]  # cos psi, sin psi
         xd, yd, r = qvel[d0], qvel[d1], qvel[d2]
         fx, fy, fn = u[i, 0] + qfrc[d0], u[i, 1] + qfrc[d1], u[i, 2] + qfrc[d2]
         nu_u, nu_v = c * xd + s * yd, c * yd - s * xd  # nu = J^T q'
@@ -149,12 +148,13 @@ class Hydrodynamics(Hook):
     stage: ClassVar[Stage] = "before_substep"
     kernel: ClassVar[object] = staticmethod(_planar_hydrodynamics)
 
-    def __init__(self, params: list[ShipParams], qadr: np.ndarray, dadr: np.ndarray) -> None:
+    def __init__(self, params: list[ShipParams], dadr: np.ndarray, hull: np.ndarray) -> None:
+        """dadr (N, 3) the ships' dofs, hull (N,) their hull body ids."""
         self.fdata = np.array(
             [[p.mass, p.mass, p.Iz, *(getattr(p, k) for k in DAMPING), *craft(p).inertia_row()]
              for p in params]
         )  # fmt: skip
-        self.idata = np.concatenate([qadr.reshape(-1), dadr.reshape(-1)]).astype(np.int64)
+        self.idata = np.concatenate([dadr.reshape(-1), hull.reshape(-1)]).astype(np.int64)
 
     def data(self, k0: int, k1: int) -> tuple[np.ndarray, np.ndarray]:
         return self.fdata, self.idata
@@ -191,4 +191,5 @@ class CyberShip2(Plant):
     def hooks(self, world: World) -> list[Hook]:
         params = list(world.params)
         assert all(isinstance(p, ShipParams) for p in params)
-        return [Hydrodynamics(params, world.qadr, world.dadr)]  # type: ignore[arg-type]
+        hull = world.model.dof_bodyid[world.dadr[:, 2]]
+        return [Hydrodynamics(params, world.dadr, hull)]  # type: ignore[arg-type]

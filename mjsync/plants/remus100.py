@@ -203,7 +203,7 @@ def _pose_and_nu(qpos, qvel, idata, qa, da):
 
 
 @numba.njit(HOOK, cache=True)
-def _hydrodynamics_6dof(k, j, t, lane, qpos, qvel, qfrc, nbad, u, fdata, idata):
+def _hydrodynamics_6dof(k, j, t, lane, qpos, qvel, qfrc, xmat, nbad, u, fdata, idata):
     """qfrc = J^T (M_RB nu' + C_RB nu) - u for every vehicle (module docstring); fdata: one row
     per vehicle (RB, CRAFT), then the scratch row; idata = [qadr (N*6) | dadr (N*6)]."""
     n_ag = u.shape[0]
@@ -278,7 +278,7 @@ class Hydrodynamics6(Hook):
 
 
 @numba.njit(HOOK, cache=True)
-def _body_disturbance_6dof(k, j, t, lane, qpos, qvel, qfrc, nbad, u, fdata, idata):
+def _body_disturbance_6dof(k, j, t, lane, qpos, qvel, qfrc, xmat, nbad, u, fdata, idata):
     """qfrc -= J^T d_b with d_b = sum of the terms coef(t, rand) * (1 or nu_var) per entry;
     fdata: this chunk's coefficient table (physics steps, terms); idata = [qadr (N*6) |
     dadr (N*6) | n_terms | (agent, entry, var) per term, grouped by agent]."""

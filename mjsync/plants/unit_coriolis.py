@@ -45,7 +45,7 @@ def drift(x: np.ndarray, xd: np.ndarray, p: UnitCoriolisParams) -> np.ndarray:
 
 
 @numba.njit(HOOK, cache=True)
-def _kappa_terms(k, j, t, lane, qpos, qvel, qfrc, nbad, u, fdata, idata):
+def _kappa_terms(k, j, t, lane, qpos, qvel, qfrc, xmat, nbad, u, fdata, idata):
     """qfrc += the kappa terms of every agent: fdata[i, 0] = kappa_i; idata = [qadr (N*2) |
     dadr (N*2)]."""
     n_ag = u.shape[0]
