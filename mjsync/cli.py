@@ -20,6 +20,7 @@ from mjsync import __version__
 from mjsync.job import RunReport, run
 from mjsync.outputs import json_safe
 from mjsync.paths import resolve_scenario
+from mjsync.report import CHAPTERS
 from mjsync.scenario import Loaded, ScenarioError, load
 
 EXIT_OK, EXIT_FAIL, EXIT_BAD_INPUT, EXIT_RUN_FAILED, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
@@ -296,12 +297,14 @@ def cmd_report(args: argparse.Namespace) -> int:
     """Rerun a chapter of the seed and write OUT/<chapter>.md and its figures; exit 2 (one line
     naming the known chapters) for an unknown chapter."""
     from mjsync import report
+    from mjsync.report.text import this_commit
 
     try:
         chapter = report.get_chapter(args.chapter)
     except report.UnknownChapter as e:
         print(f"error: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    this_commit()  # the checkout as it is before the report writes its files
     built = chapter.build(Path(args.out), Path(args.sweeps))
     for line in built.lines:
         print(line)
@@ -379,7 +382,7 @@ def parser() -> argparse.ArgumentParser:
         "report",
         help="rerun a chapter of the seed, write OUT/<chapter>.md with figures (e.g. ch2)",
     )
-    rp.add_argument("chapter", help="chapter to report (known: ch2, ships, auvs, ch4)")
+    rp.add_argument("chapter", help=f"chapter to report (known: {', '.join(CHAPTERS)})")
     rp.add_argument("--out", default="reports", help="output folder (default reports/)")
     rp.add_argument(
         "--sweeps",

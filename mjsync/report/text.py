@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 import subprocess
 from collections.abc import Sequence
+from functools import cache
 from pathlib import Path
 from typing import Any
 
@@ -56,8 +57,10 @@ def revision(commit: tuple[str | None, bool]) -> str:
     return f"`{head}`" + (" (with uncommitted changes in tracked files)" if dirty else "")
 
 
+@cache
 def this_commit() -> tuple[str | None, bool]:
-    """git_commit of the checkout this package runs from."""
+    """git_commit of the checkout this package runs from, once per process: `mjsync report`
+    asks before it writes anything, so that its own figures do not count as changes."""
     return git_commit(Path(__file__).resolve().parents[2])
 
 
