@@ -4,6 +4,11 @@
     max_u_norm            max_{t in [t1,t2]} max_i ||u_i(t)||          Table 2-2, [0.2, 10] s
     max_abs_u             per coordinate: max_{t, i} |u_i,j(t)|        the effort bound of Sec. 2.4
     final_tracking_error  max_{t in [t1,t2]} max_i ||q_L - q_i||       the last second by default
+    effort_rms            sqrt(mean_{t, i} ||u_i(t)||^2)                the effort window
+    effort_tv             mean_i sum_k ||u_i(t_k+1) - u_i(t_k)||_1 / (t2 - t1): the total
+                          variation of u per second (N m/s), what switching costs
+    chattering            mean_{i, j} of the fraction of u_i,j's power above 25 Hz (the
+                          reports' measure, `report.analysis.hf_power_fraction`), in [0, 1]
     diverged_at           the time the run diverged (null if it did not); a scenario with a
                           check on it expects its run to diverge (e.g. max: 20)
 
@@ -29,7 +34,9 @@ plant without), over the last 10 s by default
     equilibrium_distance  max_{t, i} ||q_i - q_i*||, q* = (L_F + B)^-1 W q_L the containment
                           equilibrium (E_1 = 0 in (3-4)), W the pin weights
 
-All are computed on the control-step samples (the sampled trajectory of the seed). Windows are
+The effort metrics are of the command u, what the controller asks; with motors (`actuators:`)
+the joints receive the lagged, limited force `Result.u_applied`. All are computed on the
+control-step samples (the sampled trajectory of the seed). Windows are
 closed intervals. A metric whose window holds no sample (a run that diverged earlier) is NaN,
 written as null in metrics.json, and fails every check on it.
 """
@@ -81,6 +88,29 @@ def final_tracking_error(result: Result, window: tuple[float, float]) -> float:
     return float(np.linalg.norm(e, axis=2).max()) if len(e) else math.nan
 
 
+def effort_rms(result: Result, window: tuple[float, float]) -> float:
+    u = result.u[window_mask(result.t, window)]
+    return float(np.sqrt(np.mean(np.sum(u**2, axis=2)))) if len(u) else math.nan
+
+
+def effort_tv(result: Result, window: tuple[float, float]) -> float:
+    mask = window_mask(result.t, window)
+    u, t = result.u[mask], result.t[mask]
+    if len(u) < 2:
+        return math.nan
+    tv = np.abs(np.diff(u, axis=0)).sum(axis=(0, 2))  # per agent
+    return float(tv.mean() / (t[-1] - t[0]))
+
+
+def chattering(result: Result, window: tuple[float, float]) -> float:
+    from mjsync.report.analysis import hf_power_fraction  # it builds on this module
+
+    mask = window_mask(result.t, window)
+    if mask.sum() < 2:
+        return math.nan
+    return float(np.mean(hf_power_fraction(result.t[mask], result.u[mask])))
+
+
 def diverged_at(result: Result, window: tuple[float, float]) -> float:
     """The time the run diverged (NaN if it did not): a check on it expects a divergence."""
     return math.nan if result.divergence is None else float(result.divergence.t)
@@ -102,6 +132,9 @@ METRICS = {
     "max_abs_u": max_abs_u,
     "final_tracking_error": final_tracking_error,
     "diverged_at": diverged_at,
+    "effort_rms": effort_rms,
+    "effort_tv": effort_tv,
+    "chattering": chattering,
 }
 
 

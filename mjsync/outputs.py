@@ -146,9 +146,9 @@ GREY = (150, 150, 150)
 def _state_series(runner: Runner, result: Result, every: int) -> dict[str, Any]:
     """The recording's per-agent series beyond e and u (mjsync.record.AgentSeries): ||e_i||,
     q_i and q_L, the consensus error e1 of (2-5) from the true states and the edge weights of
-    each step (the graph's, or the law's trace where it writes them),
-    and the effort bound of a `max_abs_u` check; the effort panels clipped from the start of
-    the `max_abs_u` window."""
+    each step (the graph's, or the law's trace where it writes them), the motors' forces
+    (`Result.u_applied`, beside the command in the effort panels) and the effort bound of a
+    `max_abs_u` check; the effort panels clipped from the start of the `max_abs_u` window."""
     from mjsync.record import _GHOST_RGB, _PALETTE, AgentSeries
 
     L, g, k = runner.loaded, runner.loaded.graph, slice(None, None, every)
@@ -167,6 +167,10 @@ def _state_series(runner: Runner, result: Result, every: int) -> dict[str, Any]:
                     [_GHOST_RGB[j % len(_GHOST_RGB)] for j in range(len(result.leaders))], units),
         AgentSeries("consensus", "e1", e1, agents, colors, units),
     ]  # fmt: skip
+    if result.u_applied is not None:  # motors: what the joints received, darker
+        out.append(AgentSeries("applied", "f", result.u_applied[k], agents,
+                               [tuple(c // 2 for c in rgb) for rgb in colors],
+                               list(runner.world.plant.effort_units)))  # fmt: skip
     b = L.effort_bound()
     if b is not None:
         T = float(result.t[-1]) if len(result.t) else 0.0
@@ -206,7 +210,7 @@ def _trust_layers(runner: Runner, result: Result, every: int) -> dict[str, Any]:
             ev = result.sensing[result.sensing[:, 1] == i]
             events[f"sensing/{name}"] = (ev[:, 0], ev[:, 2] + 1.0)
     marked = {}
-    loc = runner.localization_rows(result.t[::every])
+    loc = runner.localization_rows(np.arange(0, len(result.t), every))
     if len(loc):
         err = np.linalg.norm(loc[..., : runner.m], axis=2)  # (T', N)
         for i, name in enumerate(result.agents):

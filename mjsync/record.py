@@ -728,10 +728,10 @@ def _coordinate_tabs(rec_in: RecordingInput, view: Any) -> list[Any]:
             pad = 0.05 * (hi - lo if hi > lo else 1.0)
             axis = {"axis_y": rrb.ScalarAxis(range=(lo - pad, hi + pad))}
         title = f"u {c}{_unit(rec_in.effort_units, j)}, t >= {rec_in.clip_before:g} s"
-        efforts.append(view("plots", title, paths("effort", j) + paths("effort_bound", j),
-                            **axis))  # fmt: skip
-    efforts.append(view("plots", f"u, whole run{_units(rec_in.effort_units)}",
-                        ["+ plots/effort/**", "+ plots/effort_bound/**"]))  # fmt: skip
+        shown = paths("effort", j) + paths("applied", j) + paths("effort_bound", j)
+        efforts.append(view("plots", title, shown, **axis))
+    whole = ["+ plots/effort/**", "+ plots/applied/**", "+ plots/effort_bound/**"]
+    efforts.append(view("plots", f"u, whole run{_units(rec_in.effort_units)}", whole))
     others = []
     for kind, title in (("q", "q and q_L"), ("consensus", "consensus error e1 (2-5)")):
         if kind in kinds:

@@ -34,7 +34,9 @@ from mjsync.controllers import Gains
 from mjsync.controllers.base import formation_bias, receivers
 from mjsync.expr import ExprError
 from mjsync.graph import GraphError
+from mjsync.hardware import Actuation, Sensing
 from mjsync.loop import kernel as K
+from mjsync.loop.actuation import RateLimit
 from mjsync.loop.arrays import LawArgs, Net, Rec, Sim, keep_lanes
 from mjsync.loop.ffi import LaneMemory, mj_address
 from mjsync.loop.hooks import (
@@ -100,6 +102,14 @@ class Result:
     edge_trace_t: np.ndarray | None = None
     # where the law changed its edge weights so that Assumption 5.1 fails: "t = ... s: why"
     graph_checks: list[str] = field(default_factory=list)
+    # (T, n_agents, m) the force each coordinate's actuator gave (the last physics step of the
+    # control step); None with ideal actuators, where it is u
+    u_applied: np.ndarray | None = None
+
+    @property
+    def applied(self) -> np.ndarray:
+        """(T, n_agents, m) the generalized force the joints received: u_applied, or u."""
+        return self.u if self.u_applied is None else self.u_applied
 
     def of_agents(self, idx: Sequence[int]) -> Result:
         """The same run restricted to the agents `idx` (their arrays; leaders, times kept)."""
@@ -111,7 +121,7 @@ class Result:
         return dataclasses.replace(
             self, agents=[self.agents[k] for k in ix], q=self.q[:, ix], qd=self.qd[:, ix],
             u=self.u[:, ix], d=self.d[:, ix], offsets=self.offsets[ix],
-            reference=pick(self.reference), frames=None,
+            reference=pick(self.reference), frames=None, u_applied=pick(self.u_applied),
         )  # fmt: skip
 
     @property
@@ -125,23 +135,27 @@ class Result:
     def arrays(self, every: int = 1) -> dict[str, np.ndarray]:
         """The time series (every `every`-th control step) and the names, for trajectory.npz."""
         k = slice(None, None, every)
-        return {
-            "t": self.t[k],
-            "q": self.q[k],
-            "qd": self.qd[k],
-            "u": self.u[k],
-            "d": self.d[k],
-            "e": self.error[k],
-            "q_leaders": self.q_leaders[k],
-            "qd_leaders": self.qd_leaders[k],
-            "offsets": self.offsets,
-            "agents": np.array(self.agents),
-            "leaders": np.array(self.leaders),
-            "coords": np.array(self.coords),
-        } | (
-            {"tau": self.tau[k], "tau_hat": self.tau_hat[k], "links": np.array(self.links)}
-            if self.tau is not None and self.tau_hat is not None
-            else {}
+        return (
+            {
+                "t": self.t[k],
+                "q": self.q[k],
+                "qd": self.qd[k],
+                "u": self.u[k],
+                "d": self.d[k],
+                "e": self.error[k],
+                "q_leaders": self.q_leaders[k],
+                "qd_leaders": self.qd_leaders[k],
+                "offsets": self.offsets,
+                "agents": np.array(self.agents),
+                "leaders": np.array(self.leaders),
+                "coords": np.array(self.coords),
+            }
+            | (
+                {"tau": self.tau[k], "tau_hat": self.tau_hat[k], "links": np.array(self.links)}
+                if self.tau is not None and self.tau_hat is not None
+                else {}
+            )
+            | ({} if self.u_applied is None else {"u_applied": self.u_applied[k]})
         )
 
 
@@ -408,6 +422,21 @@ class Runner:
                                       tspec.control_every)]
             if L.body_disturbances else []
         )  # fmt: skip
+        # actuators and sensors (mjsync.hardware): the motors' rate limit shapes ctrl before
+        # every physics step; sensor noise joins the localization rows, quantization and
+        # differencing are the kernel's `measure`
+        act = L.actuation or Actuation.of([None] * N, m)
+        sens = L.sensors or Sensing.of([None] * N, m)
+        self.actuation = act
+        rate = (
+            [RateLimit(model, self.datas, self.world.act, act.tau, act.rate_limit, tspec.dt)]
+            if act.rate_limited else []
+        )  # fmt: skip
+        self._noise = (
+            sens.noise([stream(L.spec.seed, "sensor", i) for i in L.followers], self.n_ctrl)
+            if sens.noisy else None
+        )  # fmt: skip
+        self._meas = (sens.table() if sens.shaped else np.zeros((0, 2 * m)), _f64((B, N, m)))
         self.hooks: list[Hook] = [
             self.disturbance,
             FiniteControl(),
@@ -415,6 +444,7 @@ class Runner:
             *hooks,
             *body,
             *L.plant.hooks(self.world),
+            *rate,
         ]
         self._ran = self._stepped = False
 
@@ -453,20 +483,25 @@ class Runner:
         recv = receivers(g.eoff)
         return np.column_stack([ev[:, 0] * self.dt_control, recv[ev[:, 1]], g.senders[ev[:, 1]]])
 
-    def localization_rows(self, t: np.ndarray) -> np.ndarray:
-        """(len(t), N, 2m): [Delta x_i | Delta x_i'] of every follower at times t, the errors of
-        their estimates of their own state; (0, N, 2m) when no follower has one."""
+    def localization_rows(self, ks: np.ndarray) -> np.ndarray:
+        """(len(ks), N, 2m): [Delta x_i | Delta x_i'] of every follower at the control steps
+        ks, the errors of their estimates of their own state (localization errors plus sensor
+        noise); (0, N, 2m) when no follower has any."""
         N, m, loc = self.N, self.m, self.loaded.localization
-        if not loc:
+        if not loc and self._noise is None:
             return np.zeros((0, N, 2 * m))
-        out = np.zeros((len(t), N, 2 * m))
+        if self._noise is not None and not loc:
+            return np.ascontiguousarray(self._noise[ks])
+        t = ks * self.dt_control
+        out = np.zeros((len(t), N, 2 * m)) if self._noise is None else self._noise[ks]
         for i, name in enumerate(self.loaded.followers):
             if name in loc:
                 try:
                     q, qd, _ = loc[name].sample(t)
                 except ExprError as e:
                     raise ExprError(f"agent {name}'s localization error: {e}") from None
-                out[:, i, :m], out[:, i, m:] = q, qd
+                out[:, i, :m] += q
+                out[:, i, m:] += qd
         return out
 
     def leader_rows(self, t: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
@@ -489,6 +524,7 @@ class Runner:
         self._sim = keep_lanes(self._sim, keep)
         self._net = keep_lanes(self._net, keep)
         self._law = keep_lanes(self._law, keep)
+        self._meas = (self._meas[0], np.ascontiguousarray(self._meas[1][keep]))
         self._chan_states = tuple(
             [np.ascontiguousarray(s[keep]) for s in states] for states in self._chan_states
         )
@@ -512,9 +548,11 @@ class Runner:
                 K.sense_neighbours(net.X, net.inbox, net.inbox_t, net.inbox.shape[1] - self.E,
                                    self.sensing_rows(k, k + 1)[0], net.eoff, net.senders, t,
                                    self.m)  # fmt: skip
-            loc = self.localization_rows(np.array([t]))
+            loc = self.localization_rows(np.array([k]))
             if len(loc):
                 K.localize(self._net.X, loc[0], self.m)
+            if len(self._meas[0]):
+                K.measure(self._net.X, *self._meas, k, self.dt_control, self.m)
             K.communicate_and_control(
                 t, 0, self.dt_control, self.m, self._net, self._law, self._chans(k, k + 1),
                 np.ascontiguousarray(row),
@@ -536,6 +574,7 @@ class Runner:
         # touch of each page inside the loop cost 0.7 us per control step for 32 ships
         T = _touched(n)
         Q, QD, U = _touched((n, B, N, m)), _touched((n, B, N, m)), _touched((n, B, N, m))
+        UA = _touched((0 if self.actuation.ideal else n, B, N, m))
         QL, QDL = _touched((n, nL, m)), _touched((n, nL, m))
         frame_idx = (
             frame_schedule(n, self.dt_control, L.spec.record.rate_hz)
@@ -546,7 +585,7 @@ class Runner:
         steps = np.zeros(B, dtype=np.int64)
         stop = np.full((B, 4), -1, dtype=np.int64)
         W, trace = self._trace_arrays()
-        rec = Rec(T, Q, QD, U, frame_idx, frames, steps, stop, np.zeros(B, dtype=np.bool_), W,
+        rec = Rec(T, Q, QD, U, UA, frame_idx, frames, steps, stop, np.zeros(B, dtype=np.bool_), W,
                   trace)  # fmt: skip
         timing = (L.spec.time.dt, self.dt_control, L.spec.time.control_every)
 
@@ -557,7 +596,7 @@ class Runner:
             steps k0..k1-1 (ExprError where an expression is not finite)."""
             t = np.arange(k0, k1) * self.dt_control
             lead = self.leader_rows(t, lead_buf[: k1 - k0])
-            return lead, self._hooks(k0, k1), self.localization_rows(t)
+            return lead, self._hooks(k0, k1), self.localization_rows(np.arange(k0, k1))
 
         def first_failing(k0: int, k1: int) -> int:
             """The first step of k0..k1-1 whose tables fail (they do for k0..k1-1)."""
@@ -579,9 +618,9 @@ class Runner:
             tuples); later calls go to the compiled function directly, their types being the
             same by construction (same tuples, arrays of the same kinds)."""
             hooks = self._hooks(k0, k1) if hooks is None else hooks
-            loc = self.localization_rows(np.zeros(0)) if loc is None else loc
+            loc = self.localization_rows(np.zeros(0, dtype=np.int64)) if loc is None else loc
             args = (k0, k1, timing, self._sim, self._net, self._law, self._chans(k0, k1),
-                    hooks, rec, lead, loc, self.sensing_rows(k0, k1))  # fmt: skip
+                    hooks, rec, lead, loc, self.sensing_rows(k0, k1), self._meas)  # fmt: skip
             if not compiled:
                 out = K.run_chunk(*args)
                 sig = tuple(K.run_chunk.typeof_pyval(a) for a in args)
@@ -673,6 +712,7 @@ class Runner:
                 q=Q[: done[b], b],
                 qd=QD[: done[b], b],
                 u=U[: done[b], b],
+                u_applied=None if len(UA) == 0 else UA[: done[b], b],
                 d=D[: done[b]],
                 q_leaders=QL[: done[b]],
                 qd_leaders=QDL[: done[b]],

@@ -15,9 +15,10 @@ import math
 import re
 import types
 import typing
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, TypeVar
 
 import numpy as np
 import yaml
@@ -32,6 +33,7 @@ from mjsync.expr import parse as parse_expr
 from mjsync.expr.affine import affine
 from mjsync.expr.integrate import from_acceleration
 from mjsync.graph import Graph, GraphError, generate
+from mjsync.hardware import Actuation, ActuatorSpec, Sensing, SensorSpec
 from mjsync.leaders import ExprTrajectory
 from mjsync.lines import line_of, merged_lines
 from mjsync.names import closest, did_you_mean, unknown
@@ -42,7 +44,10 @@ from mjsync.rng import stream
 
 SCHEMA_VERSION = 1
 NAME_PATTERN = r"^[A-Za-z][A-Za-z0-9_]*$"
-METRIC_NAMES = ("J", "max_u_norm", "max_abs_u", "final_tracking_error", "diverged_at")
+METRIC_NAMES = (
+    "J", "max_u_norm", "max_abs_u", "final_tracking_error", "diverged_at",
+    "effort_rms", "effort_tv", "chattering",
+)  # fmt: skip
 # metrics of plants with position and angle coordinates (`Plant.position_coords`, ...)
 FORMATION_METRICS = (
     "formation_error_pos", "formation_error_yaw", "min_separation", "contacts",
@@ -116,6 +121,7 @@ class Strict(BaseModel):
 Expr = str | float | int
 
 
+V = TypeVar("V")
 MAX_STEPS = 100_000_000  # physics steps of one run (27.8 h at 1 ms): its tables fit in memory
 
 
@@ -316,6 +322,12 @@ class Scenario(Strict):
     network: NetworkSpec
     disturbance: dict[str, DisturbanceSpec] = Field(default_factory=dict)
     localization: dict[str, LocalizationSpec] = Field(default_factory=dict)
+    actuators: dict[str, ActuatorSpec] = Field(
+        default_factory=dict, description='per follower ("*": every other): ideal or a motor'
+    )
+    sensors: dict[str, SensorSpec] = Field(
+        default_factory=dict, description='per follower ("*": every other): noise, quantization'
+    )
     sensing: SensingSpec | None = None
     comms: CommsSpec = Field(default_factory=CommsSpec)
     controller: ControllerSpec
@@ -361,6 +373,9 @@ class Loaded:
     # each follower's error of its estimate of its own coordinates, Delta x_i(t) (Chapter 5)
     localization: dict[str, ExprTrajectory] = field(default_factory=dict)
     instances: dict[str, MetricInstance] = field(default_factory=dict)  # by their names
+    # each follower's actuators and sensors (mjsync.hardware): ideal where the scenario is silent
+    actuation: Actuation | None = None
+    sensors: Sensing | None = None
 
     @property
     def followers(self) -> tuple[str, ...]:
@@ -618,6 +633,9 @@ def default_windows(duration: float) -> dict[str, tuple[float, float]]:
         "max_abs_u": effort,
         "final_tracking_error": (max(0.0, duration - 1.0), duration),
         "diverged_at": (0.0, duration),
+        "effort_rms": effort,
+        "effort_tv": effort,
+        "chattering": effort,
         "error_norm_rms": (min(2.0, duration / 5), duration),
         "formation_error_pos": last5,
         "formation_error_yaw": last5,
@@ -833,14 +851,23 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
                 if i not in disturbances and i not in body:
                     table[i] = every  # type: ignore[assignment]
     links = _links(spec, graph, file)
-    localization: dict[str, ExprTrajectory] = {}
-    for i, loc in spec.localization.items():
-        if i != ALL and i not in known:
-            raise fail(f"localization.{i}", unknown("follower", i, names, "followers"))
-        localization[i] = ExprTrajectory(_vector(file, f"localization.{i}.error", loc.error, m))
-    if ALL in localization:
-        every = localization.pop(ALL)
-        localization = {i: localization.get(i, every) for i in names}
+    localization = {
+        i: ExprTrajectory(_vector(file, f"localization.{i}.error", loc.error, m))
+        for i, loc in per_follower(spec.localization, "localization", names, fail).items()
+    }
+    actuators = per_follower(spec.actuators, "actuators", names, fail)
+    sensors = per_follower(spec.sensors, "sensors", names, fail)
+    try:
+        actuation = Actuation.of([actuators.get(i) for i in names], m)
+    except ValueError as e:
+        raise fail("actuators", str(e)) from None
+    if not actuation.ideal and not plant.motors:
+        raise fail("actuators", f"the {plant.kind} plant takes ideal actuators only (its hooks "
+                   "read the command as the applied force)")  # fmt: skip
+    try:
+        sensing = Sensing.of([sensors.get(i) for i in names], m)
+    except ValueError as e:
+        raise fail("sensors", str(e)) from None
 
     ctl = spec.controller
     if ctl.type not in CONTROLLERS:
@@ -945,8 +972,21 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
         raise fail("time", "control period dt * control_every exceeds the duration")
     return Loaded(
         spec, file, plant, params, q0, qd0, leaders, disturbances, body, graph, offsets, links,
-        gains, windows, localization, instances,
+        gains, windows, localization, instances, actuation, sensing,
     )  # fmt: skip
+
+
+def per_follower(table: dict[str, V], key: str, names: Sequence[str], fail: Any) -> dict[str, V]:
+    """A per-follower table of the scenario (`key`) resolved: "*" gives every follower without
+    an entry of its own; a name that is no follower fails (ScenarioError at key.name)."""
+    known = set(names)
+    for i in table:
+        if i != ALL and i not in known:
+            raise fail(f"{key}.{i}", unknown("follower", i, list(names), "followers"))
+    out = {i: v for i, v in table.items() if i != ALL}
+    if ALL in table:
+        out = {i: out.get(i, table[ALL]) for i in names}
+    return out
 
 
 def _check_sensing(spec: Scenario, law: type, fail: Any) -> None:

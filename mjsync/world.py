@@ -267,6 +267,8 @@ class World:
             world.option.gravity = [0.0, 0.0, 0.0]
         if loaded.spec.plant.contacts:
             set_contacts(world, plant, names, True)
+        if loaded.actuation is not None and not loaded.actuation.ideal:
+            loaded.actuation.apply(world, [[f"{n}/{a}" for a in plant.actuators] for n in names])
         if plant.shared_frame:
             half = shared_extent(loaded) + plant.spacing
         elif len(names) <= RING_MAX:

@@ -11,6 +11,7 @@ import mujoco
 import numpy as np
 import pytest
 
+from mjsync.hardware import Actuation
 from mjsync.paths import model_path, scenarios_dir
 from mjsync.plants import get_plant
 from mjsync.plants.base import Plant, PlantParams
@@ -56,6 +57,13 @@ def reference_model(loaded: Any) -> mujoco.MjModel:
     for name, base in zip(names, bases, strict=True):
         agent = mujoco.MjSpec.from_file(str(model_path(plant.model_file)))
         plant.configure(agent, loaded.params[name])
+        act = getattr(loaded, "actuation", None)
+        if act is not None and not act.ideal:  # this agent's motors, on the agent's own spec
+            k = names.index(name)
+            one = Actuation(
+                act.tau[k : k + 1], act.force_limit[k : k + 1], act.rate_limit[k : k + 1]
+            )
+            one.apply(agent, [list(plant.actuators)])
         if loaded.spec.plant.contacts:
             for g in plant.hull_geoms:
                 agent.geom(g).contype = agent.geom(g).conaffinity = 1
@@ -116,6 +124,7 @@ class StandIn:
     q0: dict[str, np.ndarray]
     qd0: dict[str, np.ndarray]
     leaders: dict[str, Any]
+    actuation: Any = None  # ideal
 
 
 def stand_in(n: int, n_leaders: int = 2) -> StandIn:

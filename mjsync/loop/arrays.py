@@ -72,6 +72,9 @@ class Rec(NamedTuple):
     Q: np.ndarray  # (n_ctrl, B0, N, m), B0 the lanes as built (rows by lane_id)
     QD: np.ndarray
     U: np.ndarray
+    # the force each coordinate's actuator gave in the control step's last physics step
+    # (n_ctrl, B0, N, m), or (0, B0, N, m): not recorded (ideal actuators: it is U)
+    UA: np.ndarray
     frame_idx: np.ndarray  # (n_ctrl,) frame number at each control step, -1: none
     frames: np.ndarray  # (n_frames, nq) lane 0's qpos
     steps: np.ndarray  # (B0,) physics steps taken

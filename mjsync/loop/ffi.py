@@ -29,8 +29,8 @@ from numba.np.arrayobj import make_array, populate_array
 BADQACC = int(mujoco.mjtWarning.mjWARN_BADQACC)
 
 # columns of LaneMemory.table
-DATA, QPOS, QVEL, QFRC, CTRL, NBAD, XMAT = range(7)
-N_COLUMNS = 7
+DATA, QPOS, QVEL, QFRC, CTRL, NBAD, XMAT, AFRC = range(8)
+N_COLUMNS = 8
 
 
 @cache
@@ -103,7 +103,8 @@ def load_i32(typingctx, addr):
 @dataclass
 class LaneMemory:
     """Addresses of B MjData, one row per lane: (data, qpos, qvel, qfrc_applied, ctrl, the
-    bad-acceleration warning counter, xmat), int64 (B, 7). Keeps model and datas alive."""
+    bad-acceleration warning counter, xmat, actuator_force), int64 (B, 8). Keeps model and
+    datas alive."""
 
     model: mujoco.MjModel
     datas: list[mujoco.MjData]
@@ -113,7 +114,7 @@ class LaneMemory:
     def of(cls, model: mujoco.MjModel, datas: list[mujoco.MjData]) -> LaneMemory:
         rows = []
         for d in datas:
-            for arr in (d.qpos, d.qvel, d.qfrc_applied, d.ctrl, d.xmat):
+            for arr in (d.qpos, d.qvel, d.qfrc_applied, d.ctrl, d.xmat, d.actuator_force):
                 if not (arr.flags.c_contiguous and arr.dtype == np.float64):
                     raise RuntimeError("MjData arrays are expected contiguous float64")
             nbad = d.warning.number.ctypes.data + BADQACC * d.warning.number.strides[0]
@@ -126,6 +127,7 @@ class LaneMemory:
                     d.ctrl.ctypes.data,
                     nbad,
                     d.xmat.ctypes.data,
+                    d.actuator_force.ctypes.data,
                 ]
             )
         table = np.array(rows, dtype=np.int64).reshape(len(datas), N_COLUMNS)

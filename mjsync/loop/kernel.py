@@ -5,8 +5,10 @@ One control step (time t = k * dt_control):
     record      t, q, q' (true) of every lane; lane 0's qpos at the recording's frame times;
                 after control, a law's traced per-edge state and its edge weights
     sense       a sensing law's in-edges sensed this step: x_j - x_i (true) into its inbox
-    localize    each agent's own estimate x_hat = x + its error (when the scenario has any):
-                from here on X holds what the agent believes, uses and broadcasts
+    localize    each agent's own estimate x_hat = x + its error (when the scenario has any:
+                localization errors, sensor noise)
+    measure     sensors that quantize q or difference it for q' (`mjsync.hardware`): from here
+                on X holds what the agent believes, uses and broadcasts
     broadcast   the leaders' and followers' rows enter their senders' history (ring buffers)
     channels    every edge's message is read from its sender's history (channel kernels)
     publish     round 1: the law writes its published fields X[..., 2m:], which travel the same
@@ -14,7 +16,8 @@ One control step (time t = k * dt_control):
     control     u (B, N, m) from own rows and inbox rows only; u recorded
     hooks       after_control (may stop a lane), then per lane: ctrl = u, and per physics step:
                 mj_step1, the before_substep hooks (generalized forces), mj_step2 (`sim.split`;
-                with RK4, which cannot be split: the hooks, then mj_step); then after_step hooks
+                with RK4, which cannot be split: the hooks, then mj_step); then after_step hooks;
+                the actuators' forces of the last physics step recorded (motors only)
 
 Split, the hooks see MuJoCo's kinematics of the state they act on (xmat: the bodies'
 orientations, which spares a plant its own sine and cosine); mj_step1 then mj_step2 is mj_step
@@ -32,9 +35,23 @@ hook and control step (docs/loop.md). They allocate nothing; the driver owns eve
 
 from __future__ import annotations
 
+import math
+
 import numba
 
-from mjsync.loop.ffi import CTRL, DATA, NBAD, QFRC, QPOS, QVEL, XMAT, call_mj, f8_view, load_i32
+from mjsync.loop.ffi import (
+    AFRC,
+    CTRL,
+    DATA,
+    NBAD,
+    QFRC,
+    QPOS,
+    QVEL,
+    XMAT,
+    call_mj,
+    f8_view,
+    load_i32,
+)
 
 # ring: [head, count, size] of the followers' history, then the same for the leaders'
 HEAD, COUNT, SIZE, LHEAD, LCOUNT, LSIZE = range(6)
@@ -64,6 +81,24 @@ def localize(X, err, m):
         for i in range(X.shape[1]):
             for c in range(2 * m):
                 X[b, i, c] += err[i, c]
+
+
+@numba.njit(cache=True, _nrt=False)
+def measure(X, table, prev, k, dt_c, m):
+    """What agent i's sensors read of its q, q' (X[b, i, :2m], noise already added), with
+    table (N, 2m) = [resolution (0: exact) | 1: q' = (q - q_prev) / dt_c]; prev (B, N, m) the
+    last quantized q (written here; q' = 0 at k = 0)."""
+    for b in range(X.shape[0]):
+        for i in range(X.shape[1]):
+            for c in range(m):
+                res = table[i, c]
+                q = X[b, i, c]
+                if res > 0.0:
+                    q = math.floor(q / res) * res
+                    X[b, i, c] = q
+                if table[i, m + c] > 0.0:
+                    X[b, i, m + c] = 0.0 if k == 0 else (q - prev[b, i, c]) / dt_c
+                prev[b, i, c] = q
 
 
 @numba.njit(cache=True, _nrt=False)
@@ -165,9 +200,10 @@ def _hooks(hs, kk, j, t, lane, qpos, qvel, qfrc, xmat, nbad, u):
 
 
 @numba.njit(cache=True, _nrt=False)
-def run_chunk(k0, k1, timing, sim, net, law, chans, hooks, rec, leaders, loc, sensing):
+def run_chunk(k0, k1, timing, sim, net, law, chans, hooks, rec, leaders, loc, sensing, meas):
     """Control steps k0 .. k1-1 (leaders (k1 - k0, L, 3m): their broadcast at each step; loc
     (k1 - k0, N, 2m): the agents' errors of their own state estimates, or (0, N, 2m): none;
+    meas: (table, prev) of `measure`, or a (0, 2m) table: no sensor quantizes or differences;
     sensing (k1 - k0, E) the follower edges sensed at each step, or (0, E): a law that does
     not sense; its rows start after the E channel rows of a law that does not self-delay)
     Returns the next k: k1, or earlier when a lane stopped (rec's stop rows say which)."""
@@ -178,6 +214,7 @@ def run_chunk(k0, k1, timing, sim, net, law, chans, hooks, rec, leaders, loc, se
     X, U = net.X, law.U
     before, after_control, after_step = hooks
     T, Q, QD, UR, frame_idx, frames = rec.T, rec.Q, rec.QD, rec.U, rec.frame_idx, rec.frames
+    UA, n_act = rec.UA, sim.nu
     steps, stop, stopped = rec.steps, rec.stop, rec.stopped
     B, N, m = U.shape
     for b in range(B):
@@ -197,6 +234,8 @@ def run_chunk(k0, k1, timing, sim, net, law, chans, hooks, rec, leaders, loc, se
                              sensing[kk], net.eoff, net.senders, t, m)  # fmt: skip
         if loc.shape[0] > 0:
             localize(X, loc[kk], m)
+        if meas[0].shape[0] > 0:
+            measure(X, meas[0], meas[1], k, dt_c, m)
         f = frame_idx[k]
         if f >= 0:
             for b in range(B):
@@ -244,6 +283,11 @@ def run_chunk(k0, k1, timing, sim, net, law, chans, hooks, rec, leaders, loc, se
                        load_i32(lanes[b, NBAD]), U[b])  # fmt: skip
                 call_mj(step2 if split else step_fn, model, lanes[b, DATA])
                 steps[lid] += 1
+            if UA.shape[0] > 0:
+                afrc = f8_view(lanes[b, AFRC], n_act)
+                for i in range(N):
+                    for c in range(m):
+                        UA[k, lid, i, c] = afrc[act[i, c]]
             h, code = _hooks(after_step, kk, kk * n_sub + n_sub - 1, t, lid, qpos, qvel, qfrc,
                              xmat, load_i32(lanes[b, NBAD]), U[b])  # fmt: skip
             if code != 0:

@@ -64,6 +64,9 @@ class Plant(ABC):
     shared_frame: ClassVar[bool] = False
     gravity: ClassVar[bool] = True  # False: MuJoCo's gravity off (the plant's hook models it)
     rk4: ClassVar[bool] = True  # False: its hooks' forces, set once a step, would be stale in RK4
+    # False: its hooks take the command u as the force the joints receive (the vehicles'
+    # hydrodynamics), so a motor's lagged force (`actuators:`) would break its model
+    motors: ClassVar[bool] = True
     # names of the body velocities a body-frame disturbance may use (none: no body frame)
     body_velocities: ClassVar[tuple[str, ...]] = ()
     hull_geoms: ClassVar[tuple[str, ...]] = ()  # geoms that collide when plant.contacts is on

@@ -172,6 +172,7 @@ class CyberShip2(Plant):
     spacing: ClassVar[float] = 2.0
     shared_frame: ClassVar[bool] = True
     rk4: ClassVar[bool] = False  # the hydrodynamics are applied once per physics step
+    motors: ClassVar[bool] = False  # the hydrodynamics read u as the applied force
     hull_geoms: ClassVar[tuple[str, ...]] = ("hull_aft", "hull_bow")
     position_coords: ClassVar[tuple[int, ...]] = (0, 1)
     angle_coords: ClassVar[tuple[int, ...]] = (2,)

@@ -379,6 +379,7 @@ class Remus100(Plant):
     spacing: ClassVar[float] = 2.0
     shared_frame: ClassVar[bool] = True
     rk4: ClassVar[bool] = False  # the hydrodynamics are applied once per physics step
+    motors: ClassVar[bool] = False  # the hydrodynamics read u as the applied force
     gravity: ClassVar[bool] = False  # weight and buoyancy are the hook's g(eta)
     hull_geoms: ClassVar[tuple[str, ...]] = ("hull", "nose", "tail")
     body_velocities: ClassVar[tuple[str, ...]] = ("u", "v", "w", "p", "q", "r")
