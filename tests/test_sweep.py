@@ -7,6 +7,7 @@ Every sweep here runs on the default scenario shortened to 1 s (`SHORT`), 4-6 sa
 from __future__ import annotations
 
 import json
+import math
 import subprocess
 import sys
 from pathlib import Path
@@ -516,3 +517,43 @@ def test_committed_sweep_folders_resume_with_their_sweep_files(name: str, tmp_pa
     shutil.copytree(REPORTS / name, out)
     outcome = run(load_sweep(scenarios_dir() / "sweeps" / f"{name}.yaml"), out, resume=True)
     assert outcome.ran_now == 0 and len(outcome.records) == 10000
+
+
+# ---------------------------------------------------------------- a cost that charges for effort
+def test_a_cost_may_price_effort(sweep_file, tmp_path: Path) -> None:
+    """`cost: J + w * effort_tv` is computed from each sample's own metrics."""
+    sw = load_sweep(sweep_file(cost="J + 1e-4 * effort_tv", budget=2))
+    recs = list(run(sw, tmp_path / "out", workers=1).records.values())
+    assert len(recs) == 2
+    for r in recs:
+        m = r["metrics"]
+        assert r["cost"] == pytest.approx(m["J"] + 1e-4 * m["effort_tv"], rel=1e-12)
+        assert r["cost"] > m["J"]
+
+
+@pytest.mark.parametrize(
+    ("cost", "words"),
+    [
+        ("J + w * effort_tv", "unknown name 'w'"),
+        ("J + 1e-4 * t", "not t"),
+        ("J + max_abs_u", "unknown name 'max_abs_u'"),
+        ("J +", "syntax error"),
+        ("Jx", "unknown metric 'Jx'"),
+    ],
+)
+def test_a_bad_cost_is_a_clear_error(sweep_file, cost: str, words: str) -> None:
+    p = sweep_file(cost=cost)
+    with pytest.raises(ScenarioError, match="cost: ") as e:
+        load_sweep(p)
+    assert words in str(e.value), str(e.value)
+    out = mjsync("sweep", str(p), "--budget", "1", "--out", str(p.parent / "o"))
+    assert out.returncode == 2 and "Traceback" not in out.stderr and words in out.stderr
+
+
+def test_cost_of_a_sample_with_a_missing_value_is_nan() -> None:
+    from mjsync.sweep.cost import cost_of
+
+    assert cost_of("J", {"J": 0.5}) == 0.5
+    assert math.isnan(cost_of("J", {"J": None}))
+    assert math.isnan(cost_of("J + effort_tv", {"J": 0.5, "effort_tv": None}))
+    assert cost_of("J + 2 * effort_tv", {"J": 0.5, "effort_tv": 1.0}) == 2.5

@@ -37,6 +37,7 @@ from mjsync.loop.hooks import EffortBound
 from mjsync.outputs import json_safe
 from mjsync.runner import Result, Runner
 from mjsync.scenario import CheckSpec, Loaded, parse, resolve
+from mjsync.sweep.cost import cost_of
 
 STATUSES = ("ok", "infeasible", "diverged", "error")
 
@@ -152,10 +153,9 @@ class Context:
         values = met.compute(
             result, loaded.windows, loaded.plant, graph=loaded.graph, instances=loaded.instances
         )
-        cost = values[cfg.cost]
         rec["metrics"] = json_safe(values)
         rec["steps"] = result.steps
-        rec["cost"] = json_safe(float(cost))  # type: ignore[arg-type]
+        rec["cost"] = json_safe(cost_of(cfg.cost, values))
         failed = [met.evaluate(c, values) for c in cfg.constraints]
         failed = [c for c in failed if not c.passed]
         if result.failed is not None:

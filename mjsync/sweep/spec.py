@@ -15,7 +15,8 @@ J, the (2-37) tracking cost over [2, 10] s. A sweep file says exactly that:
       k:      {low: 5, high: 55}         # scale: linear (default) or log
       alpha1: {low: 0.6, high: 15, scale: log}
       chi:    {values: [0, 100, 200]}    # a list of values: uniform choice (random), axis (grid)
-    cost: J                              # a metric of mjsync.metrics, minimized
+    cost: J                              # a metric of mjsync.metrics, minimized (or an
+                                         # expression of them: J + 1e-6 * effort_tv)
     constraints:
       - {metric: max_abs_u, max: [500, 150]}
 
@@ -39,6 +40,7 @@ import numpy as np
 from pydantic import Field, ValidationError
 
 from mjsync.controllers import CONTROLLERS
+from mjsync.expr import ExprError
 from mjsync.names import did_you_mean, unknown
 from mjsync.paths import resolve_scenario, resolve_sweep
 from mjsync.plants.base import Plant
@@ -55,6 +57,7 @@ from mjsync.scenario import (
     metric_names,
     read_yaml,
 )
+from mjsync.sweep import cost
 
 SWEEP_SCHEMA_VERSION = 1
 
@@ -79,7 +82,7 @@ class SweepSpec(Strict):
     sampler: Literal["random", "grid"] = "random"
     budget: int | None = Field(None, ge=1, description="samples (random); grid: at most")
     gains: dict[str, GainSpec] = Field(min_length=1)
-    cost: str = "J"
+    cost: str = Field("J", min_length=1, description="a metric, or an expression of metrics")
     constraints: list[CheckSpec] = Field(default_factory=list)
 
 
@@ -268,9 +271,15 @@ def _check_metrics(file: Path, spec: SweepSpec, plant: Plant, controller: str) -
     contacts: a sample is not replayed through collision detection)."""
     names = [n for n in metric_names(plant, controller) if n != "contacts"]
     m = plant.m
-    if spec.cost not in names:
+    scalar = [n for n in names if n not in VECTOR_METRICS]
+    if not cost.is_metric(spec.cost):
+        try:
+            cost.check(spec.cost, scalar)
+        except (ExprError, ValueError) as e:
+            raise ScenarioError(file, "cost", f"{e} (metrics: {', '.join(scalar)})") from None
+    elif spec.cost not in names:
         raise ScenarioError(file, "cost", unknown("metric", spec.cost, names, "metrics"))
-    if spec.cost in VECTOR_METRICS:
+    elif spec.cost in VECTOR_METRICS:
         raise ScenarioError(
             file, "cost", f"{spec.cost} is one number per coordinate; the cost must be a number"
         )
