@@ -23,11 +23,11 @@ from mjsync import __version__
 from mjsync import metrics as met
 from mjsync.job import RunReport
 from mjsync.paths import scenarios_dir
-from mjsync.report import Built, run_scenario
+from mjsync.report import Built, effort, run_scenario
 from mjsync.report import analysis as an
 from mjsync.report.plots import Panel, panel_figure
 from mjsync.report.sweeps import SweepStatus, describe, gains_match, read_sweep_status
-from mjsync.report.text import columns, fmt, md_table, revision, shown, this_commit
+from mjsync.report.text import columns, fmt, md_table, pct, revision, shown, this_commit
 from mjsync.runner import Result
 from mjsync.scenario import Loaded, load
 
@@ -60,15 +60,6 @@ METHODS: tuple[Method, ...] = (
            hand="ch2_sync_rise", sweep="ch2_rise", seed_max_u="73.4", seed_J="0.0863"),
 )  # fmt: skip
 BY_KEY = {m.key: m for m in METHODS}
-
-
-def pct(v: Any) -> str:
-    """A fraction in [0, 1] as a percentage (3 significant digits; below 0.001 % as such)."""
-    if isinstance(v, list | tuple | np.ndarray):
-        return "[" + ", ".join(pct(x) for x in v) + "]"
-    if v is None or math.isnan(v):
-        return "n/a"
-    return "< 0.001 %" if 100 * v < 1e-3 else f"{100 * v:.3g} %"
 
 
 # ------------------------------------------------------------------------- the runs
@@ -764,7 +755,8 @@ def reading_paragraphs(numbers: Mapping[str, MethodNumbers]) -> list[str]:
 
 # ------------------------------------------------------------------------- build
 def build(out: Path, sweeps: Path) -> Built:
-    """Run the three scenarios, write `out/ch2.md` and `out/ch2/fig2-{2..5}.png`."""
+    """Run the three scenarios, write `out/ch2.md`, `out/ch2/fig2-{2..5}.png` and the effort
+    section's `out/ch2/pareto.png` (from the ideal and motor sweeps' records)."""
     runs = [run_method(m) for m in METHODS]
     numbers = {r.method.key: method_numbers(r.result, r.loaded.windows) for r in runs}
     hand = {}
@@ -779,9 +771,12 @@ def build(out: Path, sweeps: Path) -> Built:
     out.mkdir(parents=True, exist_ok=True)
     figs = write_figures(runs, out / "ch2")
     rel = [f"ch2/{p.name}" for p in figs]
+    charged = effort.section(sweeps, out / "ch2", METHODS, "ch2/pareto.png")
+    figs += charged.figures
     commit = this_commit()
     md = out / "ch2.md"
-    md.write_text(render_markdown(runs, numbers, hand, statuses, rel, commit, other_sweeps(sweeps)))
+    text = render_markdown(runs, numbers, hand, statuses, rel, commit, other_sweeps(sweeps))
+    md.write_text(text.rstrip("\n") + "\n\n" + "\n".join(charged.markdown) + "\n")
     lines = ["ch2: Table 2-2, seed vs ours"]
     head = [h.replace("\\|", "|") for h in TABLE_HEADER]
     lines += columns(head, table_rows(numbers))
@@ -804,6 +799,7 @@ def build(out: Path, sweeps: Path) -> Built:
     for r in runs:
         if not is_tuned(r):
             lines.append(f"  {r.method.ref}: no {r.method.scenario}.yaml yet, ran {r.method.hand}")
+    lines += charged.printed
     files = [md, *figs]
     lines.append("  wrote " + ", ".join(str(f) for f in files))
     return Built(files, lines)

@@ -102,3 +102,12 @@ def md_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> list[str]:
     out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     out += ["| " + " | ".join(r) + " |" for r in rows]
     return out
+
+
+def pct(v: Any) -> str:
+    """A fraction in [0, 1] as a percentage (3 significant digits; below 0.001 % as such)."""
+    if isinstance(v, list | tuple | np.ndarray):
+        return "[" + ", ".join(pct(x) for x in v) + "]"
+    if v is None or math.isnan(v):
+        return "n/a"
+    return "< 0.001 %" if 100 * v < 1e-3 else f"{100 * v:.3g} %"
