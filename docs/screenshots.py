@@ -22,7 +22,7 @@ from pathlib import Path
 from mjsync.cli import main as mjsync
 
 ROOT = Path(__file__).resolve().parents[1]
-DEFAULT = ("ch2_sync_rise", "ch2_sync_smc_tuned", "ch5_reputation")
+DEFAULT = ("ch2_sync_rise", "ch2_sync_smc_tuned", "ch5_reputation", "ch2_sync_smc_motor")
 
 
 def _display() -> subprocess.Popen | None:
