@@ -1,4 +1,4 @@
-"""The `mjsync` command: run | check | validate | view | sweep | report.
+"""The `mjsync` command: run | check | validate | list | analyze | view | sweep | report.
 
 Exit codes: 0 success, 1 a check failed or the simulation diverged, 2 bad input (one line on
 stderr naming the file, the key path and the reason; no traceback).
@@ -18,6 +18,7 @@ from typing import Any
 
 from mjsync import __version__
 from mjsync.job import RunReport, run
+from mjsync.listing import KINDS, lines
 from mjsync.outputs import json_safe
 from mjsync.paths import resolve_scenario
 from mjsync.report import CHAPTERS
@@ -120,6 +121,42 @@ def cmd_validate(args: argparse.Namespace) -> int:
             f"controller {s.controller.type}, {len(s.checks)} checks)"
         )
     return EXIT_OK
+
+
+def cmd_list(args: argparse.Namespace) -> int:
+    """Controllers, plants, channels, metrics and packaged scenarios, one line each."""
+    for line in lines([args.kind] if args.kind else list(KINDS)):
+        print(line)
+    return EXIT_OK
+
+
+def cmd_check_locality(args: argparse.Namespace) -> int:
+    """The law of each scenario, on its own network: an agent's state reaches only the u of
+    those that hear it (mjsync.locality); exit 1 where it reaches further."""
+    from mjsync.locality import check, spread
+
+    bad = 0
+    for loaded in _load_all(args.scenarios, None):
+        n = len(loaded.followers)
+        findings = check(loaded, spread(n, args.agents))
+        law = loaded.spec.controller.type
+        for f in findings:
+            if f.outside or f.own_unchanged:
+                bad += 1
+                why = (
+                    f"reaches {', '.join(f.outside)}, which do not hear it (nor, for a law that "
+                    "publishes, hear one that does)"
+                    if f.outside
+                    else "leaves its own u as it was"
+                )
+                print(f"FAIL {loaded.spec.name}: {law}: shifting {f.agent}'s state {why}")
+        reached = sum(len(f.changed) for f in findings)
+        print(
+            f"{loaded.file}: {law} on {n} followers, {len(findings)} shifted: "
+            + ("local" if not bad else "NOT local")
+            + f" ({reached} controls changed in all)"
+        )
+    return EXIT_FAIL if bad else EXIT_OK
 
 
 def cmd_analyze(args: argparse.Namespace) -> int:
@@ -333,6 +370,17 @@ def parser() -> argparse.ArgumentParser:
     c.add_argument("--seed", type=int)
     c.add_argument("--out", help="also write outputs under OUT/<name>")
     c.set_defaults(fn=cmd_check)
+    cl = sub.add_parser(
+        "check-locality", help="test that each scenario's law sees only its inbox, on its network"
+    )
+    cl.add_argument("scenarios", nargs="+")
+    cl.add_argument(
+        "--agents", type=int, default=8, help="shift at most this many followers (default 8)"
+    )
+    cl.set_defaults(fn=cmd_check_locality)
+    ls = sub.add_parser("list", help="what this install knows: controllers, plants, channels, ...")
+    ls.add_argument("kind", nargs="?", choices=KINDS, help="one kind (default: all)")
+    ls.set_defaults(fn=cmd_list)
     v = sub.add_parser("validate", help="validate scenario files without running them")
     v.add_argument("scenarios", nargs="+")
     v.set_defaults(fn=cmd_validate)
@@ -404,6 +452,9 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         return EXIT_INTERRUPTED
+    except BrokenPipeError:  # the reader went away (`mjsync list | head`): no traceback
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return EXIT_OK
 
 
 if __name__ == "__main__":

@@ -13,6 +13,8 @@ from pathlib import Path
 
 import yaml
 
+from mjsync.paths import extended
+
 Located = dict[str, tuple[Path, int]]  # key path ("agents[0].q0") -> (file, 1-based line)
 
 MAX_ENTRIES = 200_000  # key paths mapped per file (an alias bomb is walked once per node)
@@ -71,7 +73,7 @@ def merged_lines(
     base: Located = {}
     parent_ref = _extends(root) if follow_extends else None
     if parent_ref is not None:
-        parent = file.parent / parent_ref
+        parent = extended(file, parent_ref)
         if parent.is_file() and parent.resolve() not in (*_chain, file.resolve()):
             base = merged_lines(
                 parent, read, loader, replaced_whole, True, (*_chain, file.resolve())

@@ -9,6 +9,8 @@
                           variation of u per second (N m/s), what switching costs
     chattering            mean_{i, j} of the fraction of u_i,j's power above 25 Hz (the
                           reports' measure, `report.analysis.hf_power_fraction`), in [0, 1]
+    error_norm_rms        sum_i rms over the window of ||q_L - q_i||: the seed's Chapter 5
+                          cost J(t1, t2) (Sec. 5.6), on request
     diverged_at           the time the run diverged (null if it did not); a scenario with a
                           check on it expects its run to diverge (e.g. max: 20)
 

@@ -44,6 +44,18 @@ def resolve_scenario(arg: str | Path) -> Path:
     return p  # let the loader report the missing file with its name
 
 
+def extended(file: Path, ref: str) -> Path:
+    """The scenario `extends: ref` in `file` names: a path relative to `file`, or else, for a
+    bare name, the packaged scenario of that name (`extends: ch2_sync_rise`), so that a file
+    outside this repository can refine a packaged experiment."""
+    p = file.parent / ref
+    if p.is_file() or "/" in ref or "\\" in ref:
+        return p
+    stem = ref[:-5] if ref.endswith(".yaml") else ref
+    packaged = scenarios_dir() / f"{stem}.yaml"
+    return packaged if packaged.is_file() else p
+
+
 def resolve_sweep(arg: str | Path) -> Path:
     """A sweep file given as a path, or as the name of a packaged sweep (`ch2_rise`: the file
     scenarios/sweeps/ch2_rise.yaml of the checkout or the installed package)."""

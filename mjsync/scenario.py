@@ -26,7 +26,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 
 from mjsync import sensing
 from mjsync.channels import CHANNELS, AnyChannelSpec, ChannelSpec, IdealSpec
-from mjsync.controllers import CONTROLLERS, Gains, Law
+from mjsync.controllers import Gains, Law, PluginError, get_law
 from mjsync.controllers.base import Wiring
 from mjsync.expr import ExprError, VectorExpr
 from mjsync.expr import parse as parse_expr
@@ -37,7 +37,7 @@ from mjsync.hardware import Actuation, ActuatorSpec, Sensing, SensorSpec
 from mjsync.leaders import ExprTrajectory
 from mjsync.lines import line_of, merged_lines
 from mjsync.names import closest, did_you_mean, unknown
-from mjsync.paths import scenarios_dir
+from mjsync.paths import extended, scenarios_dir
 from mjsync.plants import PLANTS, Plant
 from mjsync.plants.base import PlantParams
 from mjsync.rng import stream
@@ -66,7 +66,10 @@ CONTAINMENT_METRICS = ("hull_distance", "equilibrium_distance")  # of a containm
 def metric_names(plant: Plant, controller: str | None = None) -> tuple[str, ...]:
     """The metrics a run of this plant (and controller type) reports."""
     vehicle = bool(plant.position_coords) and bool(plant.angle_coords)
-    contained = controller in CONTROLLERS and CONTROLLERS[controller].containment
+    try:
+        contained = controller is not None and get_law(controller).containment
+    except PluginError:
+        contained = False
     return (
         METRIC_NAMES
         + (FORMATION_METRICS if vehicle else ())
@@ -390,7 +393,7 @@ class Loaded:
 
     def law(self) -> Law:
         """The scenario's control law, configured with its network's wiring."""
-        return CONTROLLERS[self.spec.controller.type](self.plant.m, wiring(self.spec, self.graph))
+        return get_law(self.spec.controller.type)(self.plant.m, wiring(self.spec, self.graph))
 
 
 def wiring(spec: Scenario, graph: Graph) -> Wiring:
@@ -870,12 +873,10 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
         raise fail("sensors", str(e)) from None
 
     ctl = spec.controller
-    if ctl.type not in CONTROLLERS:
-        raise fail(
-            "controller.type",
-            unknown("controller", ctl.type, sorted(CONTROLLERS)),
-        )
-    cls = CONTROLLERS[ctl.type]
+    try:
+        cls = get_law(ctl.type)
+    except PluginError as e:
+        raise fail("controller.type", str(e)) from None
     _check_sensing(spec, cls, fail)
     for i in ctl.per_agent:
         if i not in known:
@@ -1212,7 +1213,7 @@ def read_scenario(file: Path, _chain: tuple[Path, ...] = ()) -> Any:
     parent_ref = raw.pop("extends")
     if not isinstance(parent_ref, str):
         raise ScenarioError(file, "extends", "must be a path to a scenario file")
-    parent = (file.parent / parent_ref).resolve()
+    parent = extended(file, parent_ref).resolve()
     if parent in _chain or parent == file.resolve():
         raise ScenarioError(file, "extends", f"circular: {parent_ref} extends this file again")
     if not parent.is_file():

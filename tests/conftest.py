@@ -11,6 +11,7 @@ from typing import Any
 import pytest
 import yaml
 
+import tests.plugins  # noqa: F401  (puts the example package examples/consensus_pd on the path)
 from mjsync.paths import scenarios_dir
 
 # dm_control picks a renderer at import; tests never render, and there is no display in CI.

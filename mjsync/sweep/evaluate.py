@@ -32,7 +32,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from mjsync import metrics as met
-from mjsync.controllers import CONTROLLERS, Gains
+from mjsync.controllers import Gains, get_law
 from mjsync.loop.hooks import EffortBound
 from mjsync.outputs import json_safe
 from mjsync.runner import Result, Runner
@@ -83,7 +83,7 @@ class Context:
         file = Path(config.base_file)
         self.base: Loaded = resolve(parse(config.base_raw, file), file)
         ctl = self.base.spec.controller
-        self.model: type[Gains] = CONTROLLERS[ctl.type].GainsModel
+        self.model: type[Gains] = get_law(ctl.type).GainsModel
         self.raw_gains = {i: {**ctl.gains, **ctl.per_agent.get(i, {})} for i in self.base.followers}
         self.hooks = effort_hooks(
             config.constraints, self.base.windows, list(self.base.plant.coords)

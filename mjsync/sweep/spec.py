@@ -39,7 +39,7 @@ from typing import Any, Literal
 import numpy as np
 from pydantic import Field, ValidationError
 
-from mjsync.controllers import CONTROLLERS
+from mjsync.controllers import get_law
 from mjsync.expr import ExprError
 from mjsync.names import did_you_mean, unknown
 from mjsync.paths import resolve_scenario, resolve_sweep
@@ -213,7 +213,7 @@ def digest(loaded: Loaded) -> str:
 
 def _check_gains(file: Path, spec: SweepSpec, base: Loaded) -> None:
     ctl = base.spec.controller
-    model = CONTROLLERS[ctl.type].GainsModel
+    model = get_law(ctl.type).GainsModel
     known = list(model.model_fields)
     for name, g in spec.gains.items():
         where = f"gains.{name}"
@@ -338,7 +338,7 @@ def _load_sweep(file: Path, budget: int | None) -> Sweep:
         n = budget or spec.budget or 0
         if n < 1:
             raise ScenarioError(file, "budget", "sampler random needs a budget (or --budget N)")
-    fields = CONTROLLERS[base.spec.controller.type].GainsModel.model_fields
+    fields = get_law(base.spec.controller.type).GainsModel.model_fields
     ints = frozenset(n for n in spec.gains if fields[n].annotation is int)
     return Sweep(spec, file, base_file, base_raw, base, n, size, digest(base), ints)
 
