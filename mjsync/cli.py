@@ -140,20 +140,20 @@ def cmd_check_locality(args: argparse.Namespace) -> int:
         n = len(loaded.followers)
         findings = check(loaded, spread(n, args.agents))
         law = loaded.spec.controller.type
-        for f in findings:
-            if f.outside or f.own_unchanged:
-                bad += 1
-                why = (
-                    f"reaches {', '.join(f.outside)}, which do not hear it (nor, for a law that "
-                    "publishes, hear one that does)"
-                    if f.outside
-                    else "leaves its own u as it was"
-                )
-                print(f"FAIL {loaded.spec.name}: {law}: shifting {f.agent}'s state {why}")
+        failed = [f for f in findings if f.outside or f.own_unchanged]
+        bad += len(failed)
+        for f in failed:
+            why = (
+                f"reaches {', '.join(f.outside)}, which do not hear it (nor, for a law that "
+                "publishes, hear one that does)"
+                if f.outside
+                else "leaves its own u as it was"
+            )
+            print(f"FAIL {loaded.spec.name}: {law}: shifting {f.agent}'s state {why}")
         reached = sum(len(f.changed) for f in findings)
         print(
             f"{loaded.file}: {law} on {n} followers, {len(findings)} shifted: "
-            + ("local" if not bad else "NOT local")
+            + ("NOT local" if failed else "local")
             + f" ({reached} controls changed in all)"
         )
     return EXIT_FAIL if bad else EXIT_OK

@@ -189,10 +189,6 @@ class Sensing:
         """Whether q is quantized or q' differenced anywhere (the kernel's `measure` step)."""
         return bool(np.any(self.resolution > 0) or np.any(self.difference > 0))
 
-    @property
-    def ideal(self) -> bool:
-        return not (self.noisy or self.shaped)
-
     def table(self) -> np.ndarray:
         """(N, 2m) [resolution | difference] as the kernel's `measure` reads it."""
         return np.ascontiguousarray(np.concatenate([self.resolution, self.difference], axis=1))

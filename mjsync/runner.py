@@ -106,11 +106,6 @@ class Result:
     # control step); None with ideal actuators, where it is u
     u_applied: np.ndarray | None = None
 
-    @property
-    def applied(self) -> np.ndarray:
-        """(T, n_agents, m) the generalized force the joints received: u_applied, or u."""
-        return self.u if self.u_applied is None else self.u_applied
-
     def of_agents(self, idx: Sequence[int]) -> Result:
         """The same run restricted to the agents `idx` (their arrays; leaders, times kept)."""
         ix = list(idx)

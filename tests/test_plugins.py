@@ -129,8 +129,8 @@ def ring_of_8(tmp_path: Path, law: str) -> Path:
     return p
 
 
-def check_locality(path: Path) -> subprocess.CompletedProcess[str]:
-    cmd = [sys.executable, "-m", "mjsync", "check-locality", str(path)]
+def check_locality(*paths: Path) -> subprocess.CompletedProcess[str]:
+    cmd = [sys.executable, "-m", "mjsync", "check-locality", *map(str, paths)]
     return subprocess.run(cmd, cwd=ROOT, env=ENV, capture_output=True, text=True)
 
 
@@ -138,10 +138,12 @@ def test_check_locality_passes_a_local_user_law_and_fails_one_that_peeks(tmp_pat
     ok = check_locality(ring_of_8(tmp_path, USER))
     assert ok.returncode == 0, ok.stdout + ok.stderr
     assert "8 shifted: local" in ok.stdout
-    bad = check_locality(ring_of_8(tmp_path, "tests.plugins.peeking:Peeking"))
+    peeking = ring_of_8(tmp_path, "tests.plugins.peeking:Peeking")
+    bad = check_locality(peeking, ring_of_8(tmp_path, USER))  # each scenario judged on its own
     assert bad.returncode == 1, bad.stdout + bad.stderr
     assert "FAIL" in bad.stdout and "which do not hear it" in bad.stdout
-    assert "NOT local" in bad.stdout
+    verdicts = [ln for ln in bad.stdout.splitlines() if "shifted:" in ln]
+    assert "NOT local" in verdicts[0] and "8 shifted: local" in verdicts[1]
 
 
 def test_reach_is_the_inbox_and_for_a_publishing_law_its_senders_inboxes(tmp_path: Path) -> None:

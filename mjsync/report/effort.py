@@ -14,6 +14,7 @@ import numpy as np
 
 from mjsync.report.text import fmt, md_table, pct
 from mjsync.sweep import results as res
+from mjsync.sweep.report import best_of
 
 PROTOCOLS = (("ideal", ""), ("motor", "_motor"))  # (name, suffix of the sweep and scenario)
 AXES = (("max_u_norm", "max ||u|| (N m)"), ("effort_tv", "total variation of u (N m/s)"))
@@ -52,8 +53,7 @@ def read_samples(folder: Path) -> Samples | None:
     cols = {k: np.array([_num(r.get("metrics"), k) for r in recs])
             for k in ("J", "max_u_norm", "effort_tv")}  # fmt: skip
     feasible = np.array([bool(r.get("feasible")) for r in recs])
-    ok = [r for r in recs if r.get("feasible") and isinstance(r.get("cost"), int | float)]
-    best = min(ok, key=lambda r: (r["cost"], r["id"])) if ok else None
+    best = best_of(records)
     has = all("effort_tv" in r["metrics"] for r in recs if isinstance(r.get("metrics"), dict))
     return Samples(cols["J"], cols["max_u_norm"], cols["effort_tv"], feasible, best, has)
 
