@@ -1,4 +1,5 @@
-"""The `mjsync` command: run | check | validate | list | analyze | view | sweep | report.
+"""The `mjsync` command: run | check | validate | list | schema | check-locality | analyze | view |
+sweep | report.
 
 Exit codes: 0 success, 1 a check failed or the simulation diverged, 2 bad input (one line on
 stderr naming the file, the key path and the reason; no traceback).
@@ -127,6 +128,14 @@ def cmd_list(args: argparse.Namespace) -> int:
     """Controllers, plants, channels, metrics and packaged scenarios, one line each."""
     for line in lines([args.kind] if args.kind else list(KINDS)):
         print(line)
+    return EXIT_OK
+
+
+def cmd_schema(args: argparse.Namespace) -> int:
+    """The scenario schema as JSON Schema (docs/scenario.schema.json is this output)."""
+    from mjsync.scenario import json_schema
+
+    sys.stdout.write(json_schema())
     return EXIT_OK
 
 
@@ -341,8 +350,14 @@ def cmd_report(args: argparse.Namespace) -> int:
     except report.UnknownChapter as e:
         print(f"error: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    extra = [resolve_scenario(p) for p in args.extra or []]
+    if extra and not chapter.compares_users:
+        known = ", ".join(c.name for c in report.CHAPTERS.values() if c.compares_users)
+        print(f"error: --with: {chapter.name} does not compare a user's law (only {known})",
+              file=sys.stderr)  # fmt: skip
+        return EXIT_BAD_INPUT
     this_commit()  # the checkout as it is before the report writes its files
-    built = chapter.build(Path(args.out), Path(args.sweeps))
+    built = chapter.build(Path(args.out), Path(args.sweeps), extra)
     for line in built.lines:
         print(line)
     return EXIT_OK
@@ -381,6 +396,10 @@ def parser() -> argparse.ArgumentParser:
     ls = sub.add_parser("list", help="what this install knows: controllers, plants, channels, ...")
     ls.add_argument("kind", nargs="?", choices=KINDS, help="one kind (default: all)")
     ls.set_defaults(fn=cmd_list)
+    sc = sub.add_parser(
+        "schema", help="the scenario schema as JSON Schema (for editors; docs/scenario.schema.json)"
+    )
+    sc.set_defaults(fn=cmd_schema)
     v = sub.add_parser("validate", help="validate scenario files without running them")
     v.add_argument("scenarios", nargs="+")
     v.set_defaults(fn=cmd_validate)
@@ -437,6 +456,11 @@ def parser() -> argparse.ArgumentParser:
         default=str(Path("reports") / "sweeps"),
         help="where the gain sweeps' folders are read from (default reports/sweeps/)",
     )
+    rp.add_argument(
+        "--with", dest="extra", action="append", metavar="SCENARIO",
+        help="ch2: a scenario of the same experiment with your law, reported beside the seed's "
+        "(repeatable)",
+    )  # fmt: skip
     rp.set_defaults(fn=cmd_report)
     return p
 

@@ -1,4 +1,5 @@
-"""`mjsync list [controllers|plants|channels|metrics|scenarios]`: what this install knows, one
+"""`mjsync list [controllers|plants|channels|disturbances|metrics|scenarios]`: what this
+install knows, one
 line each: the name, a description and where it comes from (built-in, or the installed
 distribution whose entry point provides it)."""
 
@@ -8,7 +9,7 @@ import re
 import sys
 from collections.abc import Callable
 
-KINDS = ("controllers", "plants", "channels", "metrics", "scenarios")
+KINDS = ("controllers", "plants", "channels", "disturbances", "metrics", "scenarios")
 Row = tuple[str, str, str]  # name, description, source
 
 
@@ -33,17 +34,33 @@ def controllers() -> list[Row]:
             for e in LAWS.entries()]  # fmt: skip
 
 
-def plants() -> list[Row]:
-    from mjsync.plants import PLANTS
+def _module_doc(obj: object) -> str:
+    """The first sentence of the docstring of the module defining `obj` (a class or an
+    instance), or of `obj`'s class."""
+    cls = obj if isinstance(obj, type) else type(obj)
+    mod = sys.modules.get(cls.__module__)
+    return _first_sentence((mod.__doc__ if mod else None) or cls.__doc__ or "")
 
-    return [(k, _first_sentence(sys.modules[type(p).__module__].__doc__ or p.model_file),
-             "built-in") for k, p in sorted(PLANTS.items())]  # fmt: skip
+
+def plants() -> list[Row]:
+    from mjsync.plants import PLANT_KINDS
+
+    return [(e.name, _module_doc(e.obj) if e.obj is not None else "", e.source)
+            for e in PLANT_KINDS.entries()]  # fmt: skip
 
 
 def channels() -> list[Row]:
-    from mjsync.channels import CHANNELS
+    from mjsync.channels import CHANNEL_MODELS
 
-    return [(k, c.description, "built-in") for k, c in sorted(CHANNELS.items())]
+    return [(e.name, e.obj.description if e.obj is not None else "", e.source)
+            for e in CHANNEL_MODELS.entries()]  # fmt: skip
+
+
+def disturbances() -> list[Row]:
+    from mjsync.disturbances import DISTURBANCES
+
+    return [(e.name, e.obj.description if e.obj is not None else "", e.source)
+            for e in DISTURBANCES.entries()]  # fmt: skip
 
 
 def metric_descriptions() -> dict[str, str]:
@@ -79,7 +96,12 @@ def metric_rows() -> list[Row]:
         (CONTAINMENT_METRICS, "the containment law"),
         (ON_REQUEST_METRICS, "on request"),
     )
-    return [(n, desc.get(n, ""), f"built-in, {who}") for names, who in groups for n in names]
+    from mjsync.metric_base import METRIC_PLUGINS
+
+    return [(n, desc.get(n, ""), f"built-in, {who}") for names, who in groups for n in names] + [
+        (e.name, e.obj.description if e.obj is not None else "", e.source)
+        for e in METRIC_PLUGINS.entries()
+    ]
 
 
 def scenarios() -> list[Row]:
@@ -99,7 +121,7 @@ def scenarios() -> list[Row]:
 
 LISTS: dict[str, Callable[[], list[Row]]] = {
     "controllers": controllers, "plants": plants, "channels": channels,
-    "metrics": metric_rows, "scenarios": scenarios,
+    "disturbances": disturbances, "metrics": metric_rows, "scenarios": scenarios,
 }  # fmt: skip
 
 

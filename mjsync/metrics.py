@@ -54,6 +54,7 @@ import numpy as np
 
 from mjsync import geometry
 from mjsync.graph import Graph
+from mjsync.metric_base import METRIC_PLUGINS
 from mjsync.plants.base import Plant
 from mjsync.runner import Result
 from mjsync.scenario import CheckSpec, MetricInstance
@@ -272,10 +273,23 @@ def compute(
         out["max_moment"] = max_moment(result, windows["max_moment"], ang)
         out["max_moment_norm"] = max_moment_norm(result, windows["max_moment_norm"], ang)
     for name, inst in (instances or {}).items():
-        fn = METRICS.get(inst.base) or ON_REQUEST[inst.base]
         of = result if inst.agents is None else result.of_agents(inst.agents)
-        out[name] = fn(of, windows[name])
+        fn = METRICS.get(inst.base) or ON_REQUEST.get(inst.base)
+        out[name] = fn(of, windows[name]) if fn else _users(name, inst.base, of, windows[name])
     return out
+
+
+def _users(name: str, base: str, result: Result, window: tuple[float, float]
+           ) -> float | list[float]:  # fmt: skip
+    """A user's metric (`mjsync.metric_base.Metric`), its value as numbers (a TypeError or
+    ValueError naming it when it is not a number or a list of them)."""
+    value = METRIC_PLUGINS.get(base)(result, window)
+    try:
+        if isinstance(value, list | tuple | np.ndarray):
+            return [float(v) for v in np.asarray(value, dtype=float).reshape(-1)]
+        return float(value)
+    except (TypeError, ValueError) as e:
+        raise type(e)(f"metric {name} ({base}) returned {value!r}, not numbers") from None
 
 
 @dataclass(frozen=True)

@@ -29,7 +29,9 @@ def scenarios_dir() -> Path:
 
 
 def model_path(filename: str) -> Path:
-    return models_dir() / filename
+    """A plant's MJCF file: in models/, or where an absolute path (a user's plant) says."""
+    p = Path(filename)
+    return p if p.is_absolute() else models_dir() / filename
 
 
 def resolve_scenario(arg: str | Path) -> Path:

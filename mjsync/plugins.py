@@ -1,7 +1,14 @@
 """What a user brings without forking: a registry looks a name up among the built-ins, then the
 installed entry points of its group (`[project.entry-points."mjsync.controllers"]`), then reads
 it as `package.module:Class` and imports it. The class must be the registry's base class (a
-user law is a `mjsync.controllers.Law`, held to the same rules as the built-in ones).
+user law is a `mjsync.controllers.Law`, held to the same rules as the built-in ones). A registry
+of instances (the plant kinds) makes one of the class, once.
+
+    controller       mjsync.controllers   mjsync.controllers.Law
+    plant kind       mjsync.plants        mjsync.plants.Plant (an instance)
+    channel model    mjsync.channels      mjsync.channels.ChannelModel
+    disturbance      mjsync.disturbances  mjsync.disturbances.DisturbanceModel
+    metric           mjsync.metrics       mjsync.metrics.Metric
 """
 
 from __future__ import annotations
@@ -28,13 +35,24 @@ class Entry:
 
 
 class Registry:
-    """Named classes of one kind (`kind`, e.g. "controller") deriving from `base`."""
+    """Named classes of one kind (`kind`, e.g. "controller") deriving from `base`; with
+    `instances`, one instance of each (the built-ins are given as instances)."""
 
     def __init__(
-        self, kind: str, group: str, base: type, builtins: Callable[[], Mapping[str, Any]]
+        self,
+        kind: str,
+        group: str,
+        base: type,
+        builtins: Callable[[], Mapping[str, Any]],
+        instances: bool = False,
     ) -> None:
         self.kind, self.group, self.base = kind, group, base
         self._builtins = builtins
+        self.instances = instances
+
+    def is_plugin(self, name: str) -> bool:
+        """Whether `name` is not a built-in but an import path or an installed entry point."""
+        return name not in self._builtins() and (":" in name or name in self._entry_points())
 
     def _entry_points(self) -> dict[str, metadata.EntryPoint]:
         return {ep.name: ep for ep in metadata.entry_points(group=self.group)}
@@ -68,6 +86,11 @@ class Registry:
         if not (isinstance(obj, type) and issubclass(obj, self.base)):
             base = f"{self.base.__module__}.{self.base.__qualname__}"
             raise PluginError(f"{what} is not a {self.kind} (a subclass of {base})")
+        if self.instances:
+            try:
+                return obj()
+            except Exception as e:
+                raise PluginError(f"{what}: {obj.__qualname__}() fails ({e})") from None
         return obj
 
 

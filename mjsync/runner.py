@@ -28,7 +28,7 @@ import numpy as np
 from numba import NumbaExperimentalFeatureWarning
 
 from mjsync import sensing
-from mjsync.channels import CHANNELS, ChannelSpec
+from mjsync.channels import ChannelSpec, get_channel
 from mjsync.channels.echo import Echo
 from mjsync.controllers import Gains
 from mjsync.controllers.base import formation_bias, receivers
@@ -246,7 +246,7 @@ class _Channels:
         for name, edges in by_model.items():
             rngs = [stream(seed, "channel", *pairs[e]) for e in edges]
             self.links.append(len(self.groups))
-            self._add(CHANNELS[name], edges, [specs[e] for e in edges], rngs)
+            self._add(get_channel(name), edges, [specs[e] for e in edges], rngs)
 
     def add_echo(self, specs: Sequence[ChannelSpec], first: int) -> None:
         """Edges first .. first+len(specs)-1: the echoes of links with these specs."""

@@ -11,6 +11,7 @@ The schema is documented in docs/scenario.md; `SCHEMA_VERSION` is bumped on brea
 
 from __future__ import annotations
 
+import json
 import math
 import re
 import types
@@ -25,9 +26,10 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from mjsync import sensing
-from mjsync.channels import CHANNELS, AnyChannelSpec, ChannelSpec, IdealSpec
+from mjsync.channels import CHANNELS, AnyChannelSpec, ChannelSpec, IdealSpec, get_channel
 from mjsync.controllers import Gains, Law, PluginError, get_law
 from mjsync.controllers.base import Wiring
+from mjsync.disturbances import DISTURBANCES, DisturbanceModel, DisturbanceParams
 from mjsync.expr import ExprError, VectorExpr
 from mjsync.expr import parse as parse_expr
 from mjsync.expr.affine import affine
@@ -36,9 +38,10 @@ from mjsync.graph import Graph, GraphError, generate
 from mjsync.hardware import Actuation, ActuatorSpec, Sensing, SensorSpec
 from mjsync.leaders import ExprTrajectory
 from mjsync.lines import line_of, merged_lines
+from mjsync.metric_base import METRIC_PLUGINS
 from mjsync.names import closest, did_you_mean, unknown
 from mjsync.paths import extended, scenarios_dir
-from mjsync.plants import PLANTS, Plant
+from mjsync.plants import Plant, get_plant
 from mjsync.plants.base import PlantParams
 from mjsync.rng import stream
 
@@ -144,8 +147,10 @@ class PlantSpec(Strict):
     @field_validator("kind")
     @classmethod
     def _known(cls, v: str) -> str:
-        if v not in PLANTS:
-            raise ValueError(unknown("plant kind", v, sorted(PLANTS)))
+        try:
+            get_plant(v)
+        except PluginError as e:
+            raise ValueError(str(e)) from None
         return v
 
 
@@ -227,8 +232,13 @@ class NetworkSpec(Strict):
 
 
 class DisturbanceSpec(Strict):
-    type: Literal["expr"] = "expr"
-    expr: list[Expr] = Field(min_length=1, description="d_i(t), enters M q'' + ... + d = u")
+    type: str = Field(
+        "expr", description="expr, or a disturbance model: an entry point or package.module:Class"
+    )
+    expr: list[Expr] | None = Field(
+        None, min_length=1, description="d_i(t), enters M q'' + ... + d = u"
+    )
+    params: dict[str, Any] | None = Field(None, description="a disturbance model's parameters")
     frame: Literal["generalized", "body"] = Field(
         "generalized",
         description="body: a body-frame wrench of a vehicle, affine in its body velocities, "
@@ -342,6 +352,12 @@ class Scenario(Strict):
     divergence: DivergenceSpec = Field(default_factory=DivergenceSpec)
 
 
+def json_schema() -> str:
+    """The schema of a scenario file as JSON Schema (2020-12), sorted, as text. It covers the
+    built-in channel models; a user's model is checked by its own spec when a file loads."""
+    return json.dumps(Scenario.model_json_schema(), indent=2, sort_keys=True) + "\n"
+
+
 def _model_classes(cls: type) -> dict[str, type]:
     """Every subclass of `cls` defined so far, by name (the first of a name wins)."""
     out: dict[str, type] = {}
@@ -366,7 +382,7 @@ class Loaded:
     q0: dict[str, np.ndarray]
     qd0: dict[str, np.ndarray]
     leaders: dict[str, ExprTrajectory]
-    disturbances: dict[str, VectorExpr]
+    disturbances: dict[str, VectorExpr | DisturbanceModel]
     body_disturbances: dict[str, BodyForce]  # body-frame wrenches of vehicles, by follower
     graph: Graph
     offsets: dict[str, np.ndarray]  # q_diL (m,) of every follower (zeros: synchronization)
@@ -673,7 +689,32 @@ class BodyForce:
     coefs: tuple[tuple[Any, ...], ...]
 
 
+def _disturbance_model(
+    file: Path, path: str, d: DisturbanceSpec
+) -> tuple[type[DisturbanceModel], DisturbanceParams] | None:
+    """A user's disturbance model and its validated parameters; None for `expr`."""
+    if d.type == "expr":
+        if d.expr is None:
+            raise ScenarioError(file, f"{path}.expr", "required key missing")
+        if d.params is not None:
+            raise ScenarioError(file, f"{path}.params", "belongs to a disturbance model, not expr")
+        return None
+    try:
+        cls = DISTURBANCES.get(d.type)
+    except PluginError as e:
+        raise ScenarioError(file, f"{path}.type", str(e)) from None
+    if d.expr is not None:
+        raise ScenarioError(file, f"{path}.expr", f"belongs to expr, not to {d.type!r}")
+    if d.frame != "generalized":
+        raise ScenarioError(file, f"{path}.frame", "a disturbance model is generalized")
+    try:
+        return cls, cls.Params.model_validate(d.params or {})
+    except ValidationError as e:
+        raise first_error(file, e, f"{path}.params") from None
+
+
 def _body_force(file: Path, path: str, d: DisturbanceSpec, plant: Plant) -> BodyForce:
+    assert d.expr is not None
     names = plant.body_velocities
     if not names:
         raise ScenarioError(file, f"{path}.frame", f"the {plant.kind} plant has no body frame")
@@ -720,7 +761,7 @@ def _trajectory(file: Path, path: str, tr: TrajectorySpec, m: int) -> ExprTrajec
 
 def resolve(spec: Scenario, file: Path) -> Loaded:
     """Cross-reference names, parse expressions and check the graph (see module docstring)."""
-    plant = PLANTS[spec.plant.kind]
+    plant = get_plant(spec.plant.kind)
     m = plant.m
 
     def fail(path: str, reason: str) -> ScenarioError:
@@ -838,21 +879,27 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
             where = f"network.edges[{k}]" if k >= 0 else "network.generator"
         raise fail(where, str(e)) from None
 
-    disturbances: dict[str, VectorExpr] = {}
+    disturbances: dict[str, VectorExpr | DisturbanceModel] = {}
     body: dict[str, BodyForce] = {}
+    models: dict[str, tuple[type[DisturbanceModel], DisturbanceParams]] = {}
     for i, d in spec.disturbance.items():
         if i != ALL and i not in known:
             raise fail(f"disturbance.{i}", unknown("follower", i, names, "followers"))
-        if d.frame == "generalized":
-            disturbances[i] = _vector(file, f"disturbance.{i}.expr", d.expr, m)
+        model = _disturbance_model(file, f"disturbance.{i}", d)
+        if model is not None:
+            models[i] = model
+        elif d.frame == "generalized":
+            disturbances[i] = _vector(file, f"disturbance.{i}.expr", d.expr or [], m)
         else:
             body[i] = _body_force(file, f"disturbance.{i}", d, plant)
-    for table in (disturbances, body):
+    for table in (disturbances, body, models):
         if ALL in table:
             every = table.pop(ALL)
             for i in names:
-                if i not in disturbances and i not in body:
+                if i not in disturbances and i not in body and i not in models:
                     table[i] = every  # type: ignore[assignment]
+    for i, (cls, given) in models.items():  # each follower its own, from its own stream
+        disturbances[i] = cls(given, m, stream(spec.seed, "disturbance", i))
     links = _links(spec, graph, file)
     localization = {
         i: ExprTrajectory(_vector(file, f"localization.{i}.error", loc.error, m))
@@ -933,6 +980,8 @@ def resolve(spec: Scenario, file: Path) -> Loaded:
 
     for name, ws in sorted(spec.metrics.items(), key=lambda kv: kv[0] in instances):
         base = base_of(name)
+        if base not in defaults:  # a user's metric: the default window of the one it names
+            base = METRIC_PLUGINS.get(base).window
         windows[name] = windows.get(base, defaults[base])
         w = ws.window
         if w is not None:
@@ -1020,6 +1069,15 @@ def _instances(
     for name, ws in spec.metrics.items():
         base = ws.metric or name
         at = f"metrics.{name}.metric" if ws.metric else f"metrics.{name}"
+        if base not in known + ON_REQUEST_METRICS and METRIC_PLUGINS.is_plugin(base):
+            try:
+                METRIC_PLUGINS.get(base)
+            except PluginError as e:
+                raise fail(at, str(e)) from None
+            if not re.match(NAME_PATTERN, name):
+                raise fail(f"metrics.{name}", f"a metric's key must match {NAME_PATTERN}")
+            out[name] = MetricInstance(base, _instance_agents(name, ws, index, names, fail))
+            continue
         if base not in known + ON_REQUEST_METRICS:
             raise fail(at, unknown("metric", base, known + ON_REQUEST_METRICS, "known"))
         if ws.metric and name != base and name in known + ON_REQUEST_METRICS:
@@ -1030,20 +1088,24 @@ def _instances(
             continue
         if base not in INSTANCE_METRICS:
             raise fail(at, f"{base} has no instances (they are of {', '.join(INSTANCE_METRICS)})")
-        idx = None
-        if ws.agents is not None:
-            for k, a in enumerate(ws.agents):
-                if a not in index:
-                    raise fail(
-                        f"metrics.{name}.agents[{k}]", unknown("follower", a, names, "followers")
-                    )
-                if a in ws.agents[:k]:
-                    raise fail(f"metrics.{name}.agents[{k}]", f"'{a}' listed twice")
-            if not ws.agents:
-                raise fail(f"metrics.{name}.agents", "needs at least one follower")
-            idx = tuple(index[a] for a in ws.agents)
-        out[name] = MetricInstance(base, idx)
+        out[name] = MetricInstance(base, _instance_agents(name, ws, index, names, fail))
     return out
+
+
+def _instance_agents(
+    name: str, ws: WindowSpec, index: dict[str, int], names: list[str], fail: Any
+) -> tuple[int, ...] | None:
+    """The follower indices of an instance's `agents` (None: all)."""
+    if ws.agents is None:
+        return None
+    for k, a in enumerate(ws.agents):
+        if a not in index:
+            raise fail(f"metrics.{name}.agents[{k}]", unknown("follower", a, names, "followers"))
+        if a in ws.agents[:k]:
+            raise fail(f"metrics.{name}.agents[{k}]", f"'{a}' listed twice")
+    if not ws.agents:
+        raise fail(f"metrics.{name}.agents", "needs at least one follower")
+    return tuple(index[a] for a in ws.agents)
 
 
 ALL = "*"  # disturbance, localization key: every follower without an entry of its own
@@ -1185,7 +1247,7 @@ def control_times(time: TimeSpec) -> np.ndarray:
 
 def _check_channel(file: Path, path: str, channel: ChannelSpec, t: np.ndarray) -> None:
     try:
-        CHANNELS[channel.model].check(channel, t)
+        get_channel(channel.model).check(channel, t)
     except ValueError as e:
         raise ScenarioError(file, path, str(e)) from None
 

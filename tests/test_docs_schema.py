@@ -106,3 +106,51 @@ def test_scalar_defaults_are_the_codes() -> None:
         if not ok:
             wrong.append(f"{key}: code {d!r}, doc {cell!r}")
     assert not wrong, wrong
+
+
+# ---------------------------------------------------------------- the generated JSON Schema
+SCHEMA_FILE = DOC.with_name("scenario.schema.json")
+
+
+def json_keys(schema: dict[str, Any]) -> dict[str, tuple[Any, Any]]:
+    """Key path -> (default, description) of every property, $refs followed (a form that does
+    not change with pydantic's way of writing unions)."""
+    import json
+
+    defs = schema.get("$defs", {})
+    out: dict[str, tuple[Any, Any]] = {}
+
+    def walk(node: Any, path: str, seen: frozenset[str]) -> None:
+        if isinstance(node, dict):
+            ref = node.get("$ref")
+            if isinstance(ref, str):
+                name = ref.rsplit("/", 1)[-1]
+                if name not in seen:
+                    walk(defs[name], path, seen | {name})
+            for key, sub in (node.get("properties") or {}).items():
+                p = f"{path}.{key}" if path else key
+                out[p] = (json.dumps(sub.get("default"), sort_keys=True), sub.get("description"))
+                walk(sub, p, seen)
+            for key in ("anyOf", "oneOf", "allOf", "prefixItems"):
+                for sub in node.get(key) or []:
+                    walk(sub, path, seen)
+            for key in ("items", "additionalProperties"):
+                if isinstance(node.get(key), dict):
+                    walk(node[key], path + ("[]" if key == "items" else ".<name>"), seen)
+
+    walk(schema, "", frozenset())
+    return out
+
+
+def test_the_json_schema_in_the_docs_is_the_schemas() -> None:
+    """docs/scenario.schema.json is `mjsync schema`'s output: regenerate it with
+    `mjsync schema > docs/scenario.schema.json` when the schema changes."""
+    import json
+
+    from mjsync.scenario import json_schema
+
+    committed = json_keys(json.loads(SCHEMA_FILE.read_text()))
+    now = json_keys(json.loads(json_schema()))
+    assert len(now) > 100
+    drift = sorted(k for k in committed.keys() | now.keys() if committed.get(k) != now.get(k))
+    assert not drift, f"{SCHEMA_FILE.name} drifted from the schema at {drift[:10]}"

@@ -84,6 +84,19 @@ def _snapshot(root: Path) -> dict[str, tuple[bytes, int]]:
     return {str(p): (p.read_bytes(), p.stat().st_mtime_ns) for p in root.rglob("*") if p.is_file()}
 
 
+EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "consensus_pd" / "scenarios"
+
+
+def user_scenario(root: Path, **changes: object) -> Path:
+    """The example package's Ch. 2 scenario, its law named by module path (not installed)."""
+    p = root / f"user{len(changes)}.yaml"
+    text = {"extends": str(EXAMPLE / "ch2_sync_consensus_pd.yaml"),
+            "controller": {"type": "consensus_pd.law:ConsensusPD",
+                           "gains": {"kp": 200.0, "kd": 40.0}}} | changes  # fmt: skip
+    p.write_text(json.dumps(text))
+    return p
+
+
 @pytest.fixture(scope="module")
 def built(tmp_path_factory: pytest.TempPathFactory) -> dict:
     root = tmp_path_factory.mktemp("report")
@@ -91,10 +104,14 @@ def built(tmp_path_factory: pytest.TempPathFactory) -> dict:
     before = _snapshot(sweeps)
     out = root / "out"
     buf = io.StringIO()
+    user = user_scenario(root)
     with contextlib.redirect_stdout(buf):
-        rc = cli.main(["report", "ch2", "--out", str(out), "--sweeps", str(sweeps)])
+        rc = cli.main(
+            ["report", "ch2", "--out", str(out), "--sweeps", str(sweeps), "--with", str(user)]
+        )
     return {
         "rc": rc,
+        "user": user,
         "out": out,
         "stdout": buf.getvalue(),
         "md": (out / "ch2.md").read_text() if (out / "ch2.md").exists() else "",
@@ -121,6 +138,33 @@ def _row(md: str, m: ch2.Method) -> list[str]:
 
 
 # ----------------------------------------------------------------------- the command
+def test_a_users_law_is_reported_beside_the_seeds(built: dict) -> None:
+    assert built["rc"] == 0
+    md = built["md"]
+    assert "## Your laws beside the seed's" in md and "ch2/beside.png" in md
+    assert (built["out"] / "ch2" / "beside.png").stat().st_size > 10_000
+    own = run(load(built["user"]), out=None, record=False)
+    n = ch2.method_numbers(own.result, load(ch2.scenario_path(ch2.BY_KEY["rise"])).windows)
+    row = [ln for ln in md.splitlines() if ln.startswith("| consensus_pd.law:ConsensusPD |")]
+    assert len(row) == 1
+    cells = [c.strip() for c in row[0].strip("|").split("|")]
+    assert cells[3] == f"{n.J:.4g}"  # its J, as its own run computes it
+    rise_rows = [ln for ln in md.splitlines() if ln.startswith("| proposed RISE |")]
+    assert len(rise_rows) >= 2  # in Table 2-2 and beside the user's law
+    assert "beside: consensus_pd.law:ConsensusPD J = " in built["stdout"]
+
+
+def test_a_users_scenario_of_another_experiment_is_refused(tmp_path: Path, capsys) -> None:
+    other = user_scenario(tmp_path, network={"edges": [["f1", "f2"], ["f2", "f3"], ["f3", "f4"]],
+                                             "pins": {"f1": {"L": 1.0}}})  # fmt: skip
+    rc = cli.main(["report", "ch2", "--out", str(tmp_path / "o"), "--with", str(other)])
+    err = capsys.readouterr().err
+    assert rc == 2 and ": network: differs from the Chapter 2 experiment" in err, err
+    assert not (tmp_path / "o").exists()  # refused before anything ran or was written
+    rc = cli.main(["report", "ships", "--with", str(other)])
+    assert rc == 2 and "--with: ships does not compare" in capsys.readouterr().err
+
+
 def test_report_writes_markdown_and_four_figures(built: dict) -> None:
     import matplotlib.image as mpimg
 

@@ -18,9 +18,9 @@ from mjsync.channels.ideal import IdealSpec
 
 
 def model_of(spec: ChannelSpec) -> type[ChannelModel]:
-    from mjsync.channels import CHANNELS
+    from mjsync.channels import get_channel
 
-    return CHANNELS[spec.model]
+    return get_channel(spec.model)
 
 
 class Echo(DelayModel):

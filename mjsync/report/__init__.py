@@ -6,6 +6,7 @@ write its comparison with the seed: `OUT/<chapter>.md` and the figures under `OU
     plots.py     stacked-panel figures (matplotlib, Agg, headless)
     text.py      numbers, tables, paths and the commit as the reports print them
     ch2.py       Chapter 2, Sec. 2.4: Table 2-2 and Figs. 2-2 .. 2-5
+    beside.py    a user's law beside the seed's on the Sec. 2.4 experiment (ch2 --with)
     ships.py     Chapter 2, Sec. 2.5.2: Figs. 2-7, 2-8 and the ships' metrics
     auvs.py      Chapter 3, Sec. 3.4: Figs. 3-2 to 3-4 and the containment metrics
     ch4.py       Chapter 4, Sec. 4.2.2 and 4.5: the example, Table 4-3, Figs. 4-2, 4-4 to 4-6
@@ -20,6 +21,7 @@ from __future__ import annotations
 
 import importlib
 import sys
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -61,9 +63,11 @@ class Chapter:
     name: str
     title: str
     module: str  # defines build(out: Path, sweeps: Path) -> Built
+    compares_users: bool = False  # its build takes `extra`: a user's scenarios beside the seed's
 
-    def build(self, out: Path, sweeps: Path) -> Built:
-        return importlib.import_module(self.module).build(out, sweeps)
+    def build(self, out: Path, sweeps: Path, extra: Sequence[Path] = ()) -> Built:
+        mod = importlib.import_module(self.module)
+        return mod.build(out, sweeps, extra) if extra else mod.build(out, sweeps)
 
 
 CHAPTERS: dict[str, Chapter] = {
@@ -74,6 +78,7 @@ CHAPTERS: dict[str, Chapter] = {
             "Chapter 2, Sec. 2.4: decentralized RISE vs. NN-adaptive [1] and sliding mode "
             "[2, Sec. IV] (Table 2-2, Figs. 2-2 to 2-5)",
             "mjsync.report.ch2",
+            compares_users=True,
         ),
         Chapter(
             "ships",

@@ -23,7 +23,7 @@ from mjsync import __version__
 from mjsync import metrics as met
 from mjsync.job import RunReport
 from mjsync.paths import scenarios_dir
-from mjsync.report import Built, effort, run_scenario
+from mjsync.report import Built, beside, effort, run_scenario
 from mjsync.report import analysis as an
 from mjsync.report.plots import Panel, panel_figure
 from mjsync.report.sweeps import SweepStatus, describe, gains_match, read_sweep_status
@@ -754,10 +754,14 @@ def reading_paragraphs(numbers: Mapping[str, MethodNumbers]) -> list[str]:
 
 
 # ------------------------------------------------------------------------- build
-def build(out: Path, sweeps: Path) -> Built:
+def build(out: Path, sweeps: Path, extra: Sequence[Path] = ()) -> Built:
     """Run the three scenarios, write `out/ch2.md`, `out/ch2/fig2-{2..5}.png` and the effort
-    section's `out/ch2/pareto.png` (from the ideal and motor sweeps' records)."""
+    section's `out/ch2/pareto.png` (from the ideal and motor sweeps' records); with `extra`
+    (a user's scenarios of the same experiment), their section and `out/ch2/beside.png`."""
+    theirs = beside.load_users(extra, load(scenario_path(BY_KEY["rise"])))
     runs = [run_method(m) for m in METHODS]
+    windows = next(r for r in runs if r.method.key == "rise").loaded.windows
+    users = beside.run_users(theirs, windows, method_numbers)
     numbers = {r.method.key: method_numbers(r.result, r.loaded.windows) for r in runs}
     hand = {}
     for r in runs:
@@ -776,7 +780,12 @@ def build(out: Path, sweeps: Path) -> Built:
     commit = this_commit()
     md = out / "ch2.md"
     text = render_markdown(runs, numbers, hand, statuses, rel, commit, other_sweeps(sweeps))
-    md.write_text(text.rstrip("\n") + "\n\n" + "\n".join(charged.markdown) + "\n")
+    parts = [text.rstrip("\n"), "\n".join(charged.markdown)]
+    if users:
+        side = beside.section(runs, numbers, users, out / "ch2", "ch2/beside.png")
+        parts.append("\n".join(side.markdown).rstrip("\n"))
+        figs += side.figures
+    md.write_text("\n\n".join(parts) + "\n")
     lines = ["ch2: Table 2-2, seed vs ours"]
     head = [h.replace("\\|", "|") for h in TABLE_HEADER]
     lines += columns(head, table_rows(numbers))
@@ -800,6 +809,8 @@ def build(out: Path, sweeps: Path) -> Built:
         if not is_tuned(r):
             lines.append(f"  {r.method.ref}: no {r.method.scenario}.yaml yet, ran {r.method.hand}")
     lines += charged.printed
+    if users:
+        lines += side.printed
     files = [md, *figs]
     lines.append("  wrote " + ", ".join(str(f) for f in files))
     return Built(files, lines)
