@@ -340,17 +340,25 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def cmd_report(args: argparse.Namespace) -> int:
-    """Rerun a chapter of the seed and write OUT/<chapter>.md and its figures; exit 2 (one line
-    naming the known chapters) for an unknown chapter."""
+    """Rerun a chapter of the seed and write OUT/<chapter>.md and its figures, or, without a
+    chapter, every chapter and OUT/index.md; exit 2 (one line naming the known chapters) for
+    an unknown chapter."""
     from mjsync import report
     from mjsync.report.text import this_commit
 
+    extra = [resolve_scenario(p) for p in args.extra or []]
+    if args.chapter is None:  # every chapter and the index of the seed's claims
+        from mjsync.report import index
+
+        this_commit()
+        for line in index.build(Path(args.out), Path(args.sweeps), extra).lines:
+            print(line)
+        return EXIT_OK
     try:
         chapter = report.get_chapter(args.chapter)
     except report.UnknownChapter as e:
         print(f"error: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    extra = [resolve_scenario(p) for p in args.extra or []]
     if extra and not chapter.compares_users:
         known = ", ".join(c.name for c in report.CHAPTERS.values() if c.compares_users)
         print(f"error: --with: {chapter.name} does not compare a user's law (only {known})",
@@ -447,9 +455,13 @@ def parser() -> argparse.ArgumentParser:
     s.set_defaults(fn=cmd_sweep)
     rp = sub.add_parser(
         "report",
-        help="rerun a chapter of the seed, write OUT/<chapter>.md with figures (e.g. ch2)",
+        help="rerun a chapter of the seed (or all, with OUT/index.md), write OUT/<chapter>.md",
     )
-    rp.add_argument("chapter", help=f"chapter to report (known: {', '.join(CHAPTERS)})")
+    rp.add_argument(
+        "chapter", nargs="?",
+        help=f"chapter to report (known: {', '.join(CHAPTERS)}); none: every chapter and "
+        "OUT/index.md, the table of the seed's claims",
+    )  # fmt: skip
     rp.add_argument("--out", default="reports", help="output folder (default reports/)")
     rp.add_argument(
         "--sweeps",

@@ -20,6 +20,7 @@ modules are imported only when their chapter is built (matplotlib stays out of o
 from __future__ import annotations
 
 import importlib
+import math
 import sys
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -50,12 +51,40 @@ def run_packaged(name: str) -> Any:
     return run_scenario(load(scenarios_dir() / f"{name}.yaml"))
 
 
+TOLERANCE = 0.10  # a value of the seed holds when ours is within this share of it
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One quantitative claim of the seed beside ours: `holds` is True or False, computed by
+    the run (a value: within TOLERANCE of the seed's; a statement: our numbers satisfy it)."""
+
+    where: str  # the seed's table, figure or section
+    claim: str  # what the seed states
+    seed: str
+    ours: str
+    holds: bool
+    note: str = ""  # why it differs, where known (the chapter's report has the whole reading)
+
+
+def value_claim(where: str, claim: str, seed: float, ours: float, unit: str = "",
+                note: str = "", digits: int = 4) -> Claim:  # fmt: skip
+    """A number of the seed: holds when |ours - seed| <= TOLERANCE |seed|."""
+    from mjsync.report.text import fmt
+
+    u = f" {unit}" if unit else ""
+    ok = math.isfinite(ours) and abs(ours - seed) <= TOLERANCE * abs(seed)
+    return Claim(where, claim, f"{fmt(seed, digits)}{u}", f"{fmt(ours, digits)}{u}", ok, note)
+
+
 @dataclass(frozen=True)
 class Built:
-    """What a chapter's build wrote, and the lines the command prints."""
+    """What a chapter's build wrote, the lines the command prints, and the seed's claims
+    beside ours (for reports/index.md)."""
 
     files: list[Path]
     lines: list[str] = field(default_factory=list)
+    claims: list[Claim] = field(default_factory=list)
 
 
 @dataclass(frozen=True)

@@ -23,7 +23,8 @@ from mjsync import __version__
 from mjsync import metrics as met
 from mjsync.job import RunReport
 from mjsync.paths import scenarios_dir
-from mjsync.report import Built, beside, effort, run_scenario
+from mjsync.report import Built, beside, effort, run_scenario, value_claim
+from mjsync.report import Claim as IndexClaim
 from mjsync.report import analysis as an
 from mjsync.report.plots import Panel, panel_figure
 from mjsync.report.sweeps import SweepStatus, describe, gains_match, read_sweep_status
@@ -277,6 +278,30 @@ def seed_claims(numbers: Mapping[str, MethodNumbers]) -> list[Claim]:
             use >= NEAR_BOUND,
         )
     )
+    return out
+
+
+def index_claims(numbers: Mapping[str, MethodNumbers]) -> list[IndexClaim]:
+    """Table 2-2's numbers, its rankings and ratio, and the seed's readings of Figs. 2-2 to
+    2-5, each beside ours (reports/index.md)."""
+    why = "gains: each method's best of its 10,000-sample sweep (the seed's protocol)"
+    out = []
+    for m in METHODS:
+        n = numbers[m.key]
+        out.append(value_claim("Table 2-2", f"{m.ref} {m.label}: J (2-37)", float(m.seed_J),
+                               n.J, note=why))  # fmt: skip
+        out.append(value_claim("Table 2-2", f"{m.ref} {m.label}: max‖u‖", float(m.seed_max_u),
+                               n.max_u_norm, "N m"))  # fmt: skip
+    for rk in rankings(numbers):
+        name = "J" if rk.metric == "J" else "max‖u‖"
+        out.append(IndexClaim("Table 2-2", f"the methods ranked by {name} (least first)",
+                         " < ".join(BY_KEY[k].ref for k in rk.seed),
+                         " < ".join(BY_KEY[k].ref for k in rk.ours), rk.agrees))  # fmt: skip
+    seed_ratio = float(BY_KEY["rise"].seed_J) / min(float(BY_KEY[k].seed_J) for k in ("nn", "smc"))
+    out.append(value_claim("Table 2-2", "J(proposed) / min(J([1]), J([2, Sec. IV]))",
+                           seed_ratio, rise_ratio(numbers), digits=3))  # fmt: skip
+    out += [IndexClaim(f"Fig. {c.figure}", c.seed, "stated (Sec. 2.4)", c.ours, c.agrees)
+            for c in seed_claims(numbers)]  # fmt: skip
     return out
 
 
@@ -813,4 +838,4 @@ def build(out: Path, sweeps: Path, extra: Sequence[Path] = ()) -> Built:
         lines += side.printed
     files = [md, *figs]
     lines.append("  wrote " + ", ".join(str(f) for f in files))
-    return Built(files, lines)
+    return Built(files, lines, index_claims(numbers))

@@ -24,7 +24,7 @@ from mjsync import __version__
 from mjsync import metrics as met
 from mjsync.job import RunReport
 from mjsync.paths import scenarios_dir
-from mjsync.report import Built, run_packaged, say
+from mjsync.report import Built, Claim, run_packaged, say, value_claim
 from mjsync.report.plots import Panel, panel_figure
 from mjsync.report.text import embedded, fmt, md_table, revision, this_commit
 from mjsync.runner import Runner
@@ -390,7 +390,53 @@ def build(out: Path, sweeps: Path) -> Built:
         f"  (b) at lambda = 15: smallest unstable k {fmt(k_unstable)} (seed 3.6)",
         "  wrote " + ", ".join(str(f) for f in [md, *figs]),
     ]
-    return Built([md, *figs], printed)
+    return Built([md, *figs], printed, index_claims(ex, J, k_unstable))
+
+
+CLAIMS_422 = {  # Sec. 4.2.2, Fig. 4-2: what the seed says of each policy at each delay
+    ("0.2", "a"): "bounded convergence",
+    ("0.2", "b"): "asymptotic convergence",
+    ("0.2", "c"): "considerably better than (a)",
+    ("0.5", "a"): "still stable",
+    ("0.5", "b"): "unstable",
+    ("0.5", "c"): "unstable",
+}
+
+
+def _outcome(rep: RunReport) -> str:
+    r = rep.result
+    if r.divergence is not None:
+        return f"diverges at t = {r.divergence.t:.2f} s"
+    return f"final error {fmt(rep.values['final_tracking_error'], 3)}"
+
+
+def index_claims(ex: dict[str, dict[str, RunReport]], J: dict[str, float],
+                 k_unstable: float | None) -> list[Claim]:  # fmt: skip
+    """Sec. 4.2.2's stability claims (each scenario's checks state the claim), Table 4-3's J
+    and its relative claims, and (b)'s stability boundary (reports/index.md)."""
+    out = []
+    for tau, reps in ex.items():
+        for v, rep in reps.items():
+            checks = "; ".join(c.bound for c in rep.checks)
+            out.append(Claim("Sec. 4.2.2, Fig. 4-2", f"({v}) at tau = {tau} s",
+                             CLAIMS_422[tau, v], _outcome(rep), rep.passed,
+                             f"checked: {rep.checks[0].name} {checks}"))  # fmt: skip
+    scale = "the seed's J are about 35 x ours throughout (ch4.md): its relative claims count"
+    for v in EXAMPLES:
+        out.append(value_claim("Table 4-3", f"({v}): J", SEED_TABLE[v][4], J[v], note=scale))
+    for other, seed_pct in (("a", 12.5), ("b", 58.8)):
+        better = 100 * (1 - J["c"] / J[other])
+        out.append(Claim("Sec. 4.5, Table 4-3", f"(c), both feedbacks, a lower J than ({other})",
+                         f"J {SEED_TABLE['c'][4]:g} < {SEED_TABLE[other][4]:g}",
+                         f"J {fmt(J['c'])} < {fmt(J[other])}", J["c"] < J[other]))  # fmt: skip
+        out.append(value_claim("Sec. 4.5, Table 4-3", f"(c) better than ({other}) by", seed_pct,
+                               better, "%", digits=3))  # fmt: skip
+    out.append(value_claim(
+        "Sec. 4.5", "(b) at lambda = 15: unstable from k =", SEED_UNSTABLE_K,
+        math.nan if k_unstable is None else k_unstable, digits=3,
+        note="the small-signal test, k in steps of 0.01 over [3, 5]",
+    ))  # fmt: skip
+    return out
 
 
 def _text(ex, arms, J, per_channel, grids, refine, refine_pc, scan, k_unstable, figs) -> list[str]:

@@ -4,6 +4,7 @@ the alternative (5-21), severing (Remark 5.1) vs not, and Figs. 5-2 to 5-6."""
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
@@ -11,7 +12,7 @@ import numpy as np
 from mjsync import __version__
 from mjsync.analyze.facts import analyze
 from mjsync.job import RunReport
-from mjsync.report import Built, run_packaged, say
+from mjsync.report import Built, Claim, run_packaged, say, value_claim
 from mjsync.report.plots import Panel, panel_figure
 from mjsync.report.text import (
     columns,
@@ -193,4 +194,43 @@ def build(out: Path, sweeps: Path) -> Built:
     printed += columns(["cost", "seed", *[f"ours {k}" for k in reps]], rows)
     printed.append(f"  (5-21) vs (5-6), J(160, 180): {alt_pct:+.1f} % (seed +10.7 %)")
     printed.append("  wrote " + ", ".join(str(f) for f in [md, *figs]))
-    return Built([md, *figs], printed)
+    return Built([md, *figs], printed, index_claims(w, alt, facts))
+
+
+def index_claims(w: RunReport, alt: RunReport, facts: dict) -> list[Claim]:
+    """Table 5-2, the 10.7 % of Sec. 5.6 and Sec. 5.5's dwell-time numbers (reports/index.md)."""
+    v = w.values
+    why = {
+        "J_40_60": "ours is the agents' own localization offsets, 3.69 (ch5.md)",
+        "J_100_120": "agent 4's 210 cos 7t meets (5-1)'s quadratic terms (ch5.md)",
+    }
+    out = [value_claim("Table 5-2", f"J({a}, {b}) with (5-6)", SEED_J[k], float(v[k]),  # type: ignore[arg-type]
+                       note=why.get(k, ""))
+           for k, (a, b) in (("J_40_60", (40, 60)), ("J_100_120", (100, 120)),
+                             ("J_160_180", (160, 180)))]  # fmt: skip
+    out.append(Claim("Table 5-2", "the fault raises J, the weight updates bring it back",
+                     "8.68 > 4.64 > 4.30 (J(100, 120), J(40, 60), J(160, 180))",
+                     "the scenario's checks: " + "; ".join(f"{c.name} {c.bound}" for c in w.checks),
+                     w.passed))  # fmt: skip
+    for k, what in (("J_100_120", "the fault raises J by"), ("J_160_180", "after the updates")):
+        out.append(value_claim("Table 5-2", f"{what}: J / J(40, 60)",
+                               SEED_J[k] / SEED_J["J_40_60"], float(v[k]) / float(v["J_40_60"]),  # type: ignore[arg-type]
+                               digits=3))  # fmt: skip
+    pct = 100 * (float(alt.values["J_160_180"]) / float(v["J_160_180"]) - 1)  # type: ignore[arg-type]
+    out.append(Claim("Sec. 5.6", "(5-21) leaves a larger J(160, 180) than (5-6)", "larger",
+                     f"{fmt(float(alt.values['J_160_180']), 4)} > {fmt(float(v['J_160_180']), 4)}",  # type: ignore[arg-type]
+                     pct > 0))  # fmt: skip
+    out.append(value_claim("Sec. 5.6", "(5-21)'s J(160, 180) larger than (5-6)'s by",
+                           100 * SEED_ALT, pct, "%", digits=3))  # fmt: skip
+    d = facts.get("dwell_time_s", {})
+    out += [
+        value_claim("Sec. 5.5", "p_low (the CALE solutions' smallest eigenvalue)", SEED_P[0],
+                    float(facts["p_low"]), digits=3),
+        value_claim("Sec. 5.5", "p_up (their largest)", SEED_P[1], float(facts["p_up"]),
+                    digits=3, note="numerical; Algorithm 5.1 does not converge at its cap"),
+        value_claim("Sec. 5.5", "the dwell time tau_d", SEED_P[2],
+                    float(d.get("whole", math.nan)), "s", digits=3,
+                    note="psi = min(lambda, k/4), the reading the seed used; Sec. 5.4's "
+                    f"definition gives {fmt(d.get('half'), 3)} s"),
+    ]  # fmt: skip
+    return out
