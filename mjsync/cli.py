@@ -20,6 +20,7 @@ from typing import Any
 from mjsync import __version__
 from mjsync.job import RunReport, run
 from mjsync.listing import KINDS, lines
+from mjsync.metric_base import MetricError
 from mjsync.outputs import json_safe
 from mjsync.paths import resolve_scenario
 from mjsync.report import CHAPTERS
@@ -486,6 +487,11 @@ def main(argv: list[str] | None = None) -> int:
             traceback.print_exc()
         print(f"error: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except MetricError as e:  # a user's metric failed after the run: a run-time failure
+        if args.debug:
+            traceback.print_exc()
+        print(f"error: {e}", file=sys.stderr)
+        return EXIT_RUN_FAILED
     except KeyboardInterrupt:
         return EXIT_INTERRUPTED
     except BrokenPipeError:  # the reader went away (`mjsync list | head`): no traceback

@@ -8,6 +8,7 @@ from __future__ import annotations
 import re
 import sys
 from collections.abc import Callable
+from typing import Any
 
 KINDS = ("controllers", "plants", "channels", "disturbances", "metrics", "scenarios")
 Row = tuple[str, str, str]  # name, description, source
@@ -27,40 +28,47 @@ def _first_sentence(text: str) -> str:
     return text if m is None else text[: m.start() + 1]
 
 
+def _rows(registry: Any, describe: Callable[[Any], str]) -> list[Row]:
+    """A registry's entries: name, `describe(obj)` (empty for one that fails to load), source."""
+    return [(e.name, describe(e.obj) if e.obj is not None else "", e.source)
+            for e in registry.entries()]  # fmt: skip
+
+
+def _description(obj: Any) -> str:
+    return obj.description
+
+
 def controllers() -> list[Row]:
     from mjsync.controllers import LAWS
 
-    return [(e.name, e.obj.description if e.obj is not None else "", e.source)
-            for e in LAWS.entries()]  # fmt: skip
+    return _rows(LAWS, _description)
 
 
-def _module_doc(obj: object) -> str:
-    """The first sentence of the docstring of the module defining `obj` (a class or an
-    instance), or of `obj`'s class."""
-    cls = obj if isinstance(obj, type) else type(obj)
+def _plant_doc(plant: object) -> str:
+    """The first sentence of a plant's own docstring, else of its module's (the built-ins
+    are one module each, documented there)."""
+    cls = type(plant)
+    own = cls.__doc__ if "__doc__" in vars(cls) else None
     mod = sys.modules.get(cls.__module__)
-    return _first_sentence((mod.__doc__ if mod else None) or cls.__doc__ or "")
+    return _first_sentence(own or (mod.__doc__ if mod else None) or "")
 
 
 def plants() -> list[Row]:
     from mjsync.plants import PLANT_KINDS
 
-    return [(e.name, _module_doc(e.obj) if e.obj is not None else "", e.source)
-            for e in PLANT_KINDS.entries()]  # fmt: skip
+    return _rows(PLANT_KINDS, _plant_doc)
 
 
 def channels() -> list[Row]:
     from mjsync.channels import CHANNEL_MODELS
 
-    return [(e.name, e.obj.description if e.obj is not None else "", e.source)
-            for e in CHANNEL_MODELS.entries()]  # fmt: skip
+    return _rows(CHANNEL_MODELS, _description)
 
 
 def disturbances() -> list[Row]:
     from mjsync.disturbances import DISTURBANCES
 
-    return [(e.name, e.obj.description if e.obj is not None else "", e.source)
-            for e in DISTURBANCES.entries()]  # fmt: skip
+    return _rows(DISTURBANCES, _description)
 
 
 def metric_descriptions() -> dict[str, str]:
@@ -98,10 +106,8 @@ def metric_rows() -> list[Row]:
     )
     from mjsync.metric_base import METRIC_PLUGINS
 
-    return [(n, desc.get(n, ""), f"built-in, {who}") for names, who in groups for n in names] + [
-        (e.name, e.obj.description if e.obj is not None else "", e.source)
-        for e in METRIC_PLUGINS.entries()
-    ]
+    built = [(n, desc.get(n, ""), f"built-in, {who}") for names, who in groups for n in names]
+    return built + _rows(METRIC_PLUGINS, _description)
 
 
 def scenarios() -> list[Row]:

@@ -14,17 +14,33 @@ if TYPE_CHECKING:
     from mjsync.runner import Result
 
 
+class MetricError(Exception):
+    """A user's metric that raised or returned what is not numbers (a run-time failure)."""
+
+
 class Metric:
     """Subclasses set `name`, `description`, the built-in metric whose default window they
-    take (`window`), and `__call__`."""
+    take (`window`), whether they give one number per coordinate (`vector`), and
+    `__call__`."""
 
     name: ClassVar[str]
     description: ClassVar[str] = ""
     window: ClassVar[str] = "J"
+    vector: ClassVar[bool] = False
 
     def __call__(self, result: Result, window: tuple[float, float]) -> float | list[float]:
         raise NotImplementedError
 
 
+def _window_known(cls: type) -> str | None:
+    from mjsync.scenario import default_windows
+
+    if cls.window not in default_windows(1.0):  # type: ignore[attr-defined]
+        known = ", ".join(default_windows(1.0))
+        return f"its window {cls.window!r} is no built-in metric's (known: {known})"  # type: ignore[attr-defined]
+    return None
+
+
 # no built-ins here (those are mjsync.metrics' functions): entry points or package.module:Class
-METRIC_PLUGINS = Registry("metric", "mjsync.metrics", Metric, dict, instances=True)
+METRIC_PLUGINS = Registry("metric", "mjsync.metrics", Metric, dict, instances=True,
+                          required=("name",), check=_window_known)  # fmt: skip

@@ -54,7 +54,7 @@ import numpy as np
 
 from mjsync import geometry
 from mjsync.graph import Graph
-from mjsync.metric_base import METRIC_PLUGINS
+from mjsync.metric_base import METRIC_PLUGINS, MetricError
 from mjsync.plants.base import Plant
 from mjsync.runner import Result
 from mjsync.scenario import CheckSpec, MetricInstance
@@ -281,15 +281,23 @@ def compute(
 
 def _users(name: str, base: str, result: Result, window: tuple[float, float]
            ) -> float | list[float]:  # fmt: skip
-    """A user's metric (`mjsync.metric_base.Metric`), its value as numbers (a TypeError or
-    ValueError naming it when it is not a number or a list of them)."""
-    value = METRIC_PLUGINS.get(base)(result, window)
+    """A user's metric (`mjsync.metric_base.Metric`), its value as numbers: a list when the
+    metric is a `vector` one, else one number (MetricError naming it otherwise, or when it
+    raises)."""
+    metric = METRIC_PLUGINS.get(base)
     try:
-        if isinstance(value, list | tuple | np.ndarray):
+        value = metric(result, window)
+    except Exception as e:  # a user's code: whatever it raises fails the run, in one line
+        raise MetricError(f"metric {name} ({base}) raised {type(e).__name__}: {e}") from None
+    try:
+        if metric.vector:
             return [float(v) for v in np.asarray(value, dtype=float).reshape(-1)]
+        if isinstance(value, list | tuple | np.ndarray | str | bytes):
+            raise TypeError("a sequence")
         return float(value)
-    except (TypeError, ValueError) as e:
-        raise type(e)(f"metric {name} ({base}) returned {value!r}, not numbers") from None
+    except (TypeError, ValueError):
+        what = "numbers" if metric.vector else "a number (vector = False)"
+        raise MetricError(f"metric {name} ({base}) returned {value!r:.80}, not {what}") from None
 
 
 @dataclass(frozen=True)

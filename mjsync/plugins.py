@@ -45,10 +45,14 @@ class Registry:
         base: type,
         builtins: Callable[[], Mapping[str, Any]],
         instances: bool = False,
+        required: tuple[str, ...] = (),
+        check: Callable[[type], str | None] | None = None,
     ) -> None:
         self.kind, self.group, self.base = kind, group, base
         self._builtins = builtins
         self.instances = instances
+        self.required = required  # class attributes a user's class must define
+        self.check = check  # what else is wrong with a user's class (None: nothing)
 
     def is_plugin(self, name: str) -> bool:
         """Whether `name` is not a built-in but an import path or an installed entry point."""
@@ -86,6 +90,12 @@ class Registry:
         if not (isinstance(obj, type) and issubclass(obj, self.base)):
             base = f"{self.base.__module__}.{self.base.__qualname__}"
             raise PluginError(f"{what} is not a {self.kind} (a subclass of {base})")
+        missing = [a for a in self.required if not hasattr(obj, a)]
+        if missing:
+            raise PluginError(f"{what}: {obj.__qualname__} does not define {', '.join(missing)}")
+        wrong = self.check(obj) if self.check is not None else None
+        if wrong:
+            raise PluginError(f"{what}: {wrong}")
         if self.instances:
             try:
                 return obj()

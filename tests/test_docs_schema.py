@@ -9,6 +9,7 @@ import typing
 from pathlib import Path
 from typing import Any
 
+import pytest
 from pydantic import BaseModel
 from pydantic_core import PydanticUndefined
 
@@ -143,14 +144,39 @@ def json_keys(schema: dict[str, Any]) -> dict[str, tuple[Any, Any]]:
 
 
 def test_the_json_schema_in_the_docs_is_the_schemas() -> None:
-    """docs/scenario.schema.json is `mjsync schema`'s output: regenerate it with
-    `mjsync schema > docs/scenario.schema.json` when the schema changes."""
+    """docs/scenario.schema.json is `mjsync schema`'s output, to the byte under the pydantic
+    that wrote it (its $comment says which); under another, key for key with defaults and
+    descriptions. Regenerate it with `mjsync schema > docs/scenario.schema.json`."""
     import json
+
+    import pydantic
 
     from mjsync.scenario import json_schema
 
-    committed = json_keys(json.loads(SCHEMA_FILE.read_text()))
-    now = json_keys(json.loads(json_schema()))
+    text, now_text = SCHEMA_FILE.read_text(), json_schema()
+    if f"(pydantic {pydantic.VERSION})" in json.loads(text)["$comment"]:
+        assert text == now_text, f"{SCHEMA_FILE.name} is not `mjsync schema`'s output"
+    committed, now = json_keys(json.loads(text)), json_keys(json.loads(now_text))
     assert len(now) > 100
     drift = sorted(k for k in committed.keys() | now.keys() if committed.get(k) != now.get(k))
     assert not drift, f"{SCHEMA_FILE.name} drifted from the schema at {drift[:10]}"
+
+
+def test_every_packaged_scenario_and_example_meets_the_json_schema() -> None:
+    """What an editor with the schema would say of the files mjsync ships: nothing."""
+    import json
+
+    import yaml
+
+    jsonschema = pytest.importorskip("jsonschema")
+    from mjsync.paths import scenarios_dir
+
+    validator = jsonschema.Draft202012Validator(json.loads(SCHEMA_FILE.read_text()))
+    root = DOC.parents[1]
+    files = [*scenarios_dir().glob("*.yaml"), *(root / "examples").glob("*/scenarios/ch2_*.yaml")]
+    assert len(files) > 20
+    for f in files:
+        errors = [e.message for e in validator.iter_errors(yaml.safe_load(f.read_text()))]
+        assert not errors, (f.name, errors[:3])
+    bad = {"schema_version": 1, "name": "x", "time": {"duraton": 1}}
+    assert list(validator.iter_errors(bad))  # it can fail: a typo, missing keys

@@ -127,13 +127,40 @@ def test_a_user_disturbance_equals_the_same_expression(tmp_path: Path) -> None:
 def test_a_user_disturbance_draws_from_its_followers_streams(tmp_path: Path) -> None:
     user = {"*": {"type": f"{K}:Sines",
                   "params": {"amplitude": [2.0], "omega": 3.0, "random_phase": True}}}  # fmt: skip
-    L = load(ch4(tmp_path, "u", disturbance=user))
-    phases = [float(L.disturbances[i].phi[0]) for i in L.followers]
-    assert phases[0] != phases[1]  # each follower its own stream
-    again = load(ch4(tmp_path, "u2", disturbance=user))
-    assert phases == [float(again.disturbances[i].phi[0]) for i in again.followers]
-    other = load(ch4(tmp_path, "u3", disturbance=user, seed=2))
-    assert phases != [float(other.disturbances[i].phi[0]) for i in other.followers]
+
+    def phases(p: Path) -> list[float]:
+        L = load(p)
+        return [float(L.disturbances[i].make(1).phi[0]) for i in L.followers]  # type: ignore[union-attr]
+
+    ph = phases(ch4(tmp_path, "u", disturbance=user))
+    assert ph[0] != ph[1]  # each follower its own stream
+    assert ph == phases(ch4(tmp_path, "u2", disturbance=user))
+    assert ph != phases(ch4(tmp_path, "u3", disturbance=user, seed=2))
+
+
+def test_a_drawing_disturbance_is_the_same_in_every_run_and_recorded_as_applied(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Noise drawn inside d(t): two runs of one loaded scenario, a run in small chunks and
+    each lane of a batch apply the same bits, and Result.d is what was applied."""
+    from mjsync import runner as rn
+
+    user = {"*": {"type": f"{K}:Noise", "params": {"sigma": 5.0}}}
+    L = load(ch4(tmp_path, disturbance=user))
+    a, b = Runner(L).run()[0], Runner(L).run()[0]
+    assert np.array_equal(a.q, b.q) and np.array_equal(a.d, b.d)
+    monkeypatch.setattr(rn, "CHUNK_BYTES", 8 * 7 * 37)  # 37-step chunks
+    c = Runner(L).run()[0]
+    assert np.array_equal(a.q, c.q) and np.array_equal(a.d, c.d)
+    lanes = Runner(L, lanes=[L.gains] * 2).run()
+    assert all(np.array_equal(a.q, r.q) for r in lanes)
+    monkeypatch.undo()
+    # the applied force: the first physics step of each control step drew these
+    model = L.disturbances["f1"].make(1)  # type: ignore[union-attr]
+    drawn = model.at_steps(0, len(a.t), L.spec.time.dt)
+    assert np.array_equal(a.d[:, 0, :], drawn) and np.abs(drawn).max() > 5.0
+    quiet = Runner(load(ch4(tmp_path, "q"))).run()[0]
+    assert not np.allclose(a.q, quiet.q)
 
 
 @pytest.mark.parametrize(
@@ -177,7 +204,7 @@ def test_a_user_disturbance_that_is_not_finite_is_reported(tmp_path: Path) -> No
 def test_a_user_metric_is_reported_and_checkable(tmp_path: Path) -> None:
     metrics = {"worst": {"metric": f"{K}:WorstRms", "window": [1.0, 3.0]},
                "worst_f2": {"metric": f"{K}:WorstRms", "agents": ["f2"]}}  # fmt: skip
-    checks = [{"metric": "worst", "max": 100.0}]
+    checks = [{"metric": "worst", "max": 100.0}, {"metric": "worst", "min": 100.0}]
     p = ch4(tmp_path, metrics=metrics, checks=checks)
     loaded = load(p)
     assert loaded.windows["worst_f2"] == loaded.windows["J"]  # WorstRms.window
@@ -189,7 +216,7 @@ def test_a_user_metric_is_reported_and_checkable(tmp_path: Path) -> None:
     j0, j1 = loaded.windows["J"]
     keep = (r.t >= j0 - 1e-9) & (r.t <= j1 + 1e-9)
     assert rep.values["worst_f2"] == pytest.approx(np.sqrt(np.mean(r.error[keep, 1, 0] ** 2)))
-    assert [c.passed for c in rep.checks] == [True]
+    assert [c.passed for c in rep.checks] == [True, False]  # checked as a built-in is
 
 
 def test_a_user_metric_by_entry_point_key(tmp_path: Path, installed, capsys) -> None:
@@ -204,3 +231,77 @@ def test_a_user_metric_by_entry_point_key(tmp_path: Path, installed, capsys) -> 
 def test_an_unknown_metric_still_lists_the_known_ones(tmp_path: Path) -> None:
     with pytest.raises(ScenarioError, match=r"metrics\.worst: unknown metric 'worst'"):
         load(ch4(tmp_path, metrics={"worst": {"window": [1, 2]}}))
+
+
+# ---------------------------------------------------------------- plugins that do not load
+@pytest.mark.parametrize(
+    ("changes", "where", "words"),
+    [
+        ({"plant": {"kind": "tests.plugins.broken:Plant"}}, "plant.kind",
+         "cannot import 'tests.plugins.broken' (this module is broken)"),
+        ({"plant": {"kind": f"{K}:Hold"}}, "plant.kind", "is not a plant kind"),
+        ({"comms": {"default": {"model": f"{K}:Slider"}}}, "comms.default",
+         "is not a channel model"),
+        ({"comms": {"default": {"model": f"{K}:NoSpec"}}}, "comms.default",
+         "NoSpec.Spec is not a mjsync.channels.ChannelSpec subclass"),
+        ({"comms": {"default": {"model": f"{K}:Hold", "evry": 2}}}, "comms.default",
+         "evry: unknown key (did you mean 'every'?)"),
+        ({"comms": {"default": {"model": "hodl"}}}, "comms.default.model",
+         "unknown model 'hodl'"),
+        ({"disturbance": {"f1": {"type": f"{K}:NoD"}}}, "disturbance.f1.type",
+         "NoD does not define d(t)"),
+        ({"metrics": {"w": {"metric": f"{K}:BadWindow"}}}, "metrics.w.metric",
+         "its window 'bogus' is no built-in metric's"),
+        ({"metrics": {"J": {"metric": f"{K}:WorstRms"}}}, "metrics.J",
+         "'J' is a metric's name: an instance needs its own"),
+        ({"metrics": {"w": {"metric": f"{K}:WorstRms"}},
+          "checks": [{"metric": "w", "max": [1.0]}]}, "checks[0].max", "w takes one number"),
+        ({"metrics": {"w": {"metric": f"{K}:PerCoordinate"}, "J2": {"metric": "J"}},
+          "checks": [{"metric": "w", "relative_to": "J2", "max": 1.0}]}, "checks[0].relative_to",
+         "a ratio of two metrics of one number each"),
+    ],
+)  # fmt: skip
+def test_a_plugin_that_does_not_load_is_an_input_error(tmp_path: Path, changes, where,
+                                                       words) -> None:  # fmt: skip
+    p = ch4(tmp_path, **changes)
+    with pytest.raises(ScenarioError) as e:
+        load(p)
+    assert f"{where}: " in str(e.value) and words in str(e.value), str(e.value)
+    out = subprocess.run([sys.executable, "-m", "mjsync", "validate", str(p)], cwd=ROOT, env=ENV,
+                         capture_output=True, text=True)  # fmt: skip
+    assert out.returncode == 2 and "Traceback" not in out.stderr and words in out.stderr
+
+
+@pytest.mark.parametrize(
+    ("metric", "words"),
+    [("Garbage", "returned 'abc', not a number"),
+     ("Raises", "raised RuntimeError: no such data")],
+)  # fmt: skip
+def test_a_user_metric_that_fails_fails_the_run_in_one_line(tmp_path: Path, metric: str,
+                                                            words: str) -> None:  # fmt: skip
+    p = ch4(tmp_path, metrics={"bad": {"metric": f"{K}:{metric}"}})
+    out = subprocess.run([sys.executable, "-m", "mjsync", "run", str(p), "--out",
+                          str(tmp_path / "o"), "--no-record"], cwd=ROOT, env=ENV,
+                         capture_output=True, text=True)  # fmt: skip
+    assert out.returncode == 3, out.stdout + out.stderr
+    assert "Traceback" not in out.stderr and f"metric bad ({K}:{metric}) {words}" in out.stderr
+
+
+def test_a_vector_user_metric_takes_per_coordinate_bounds_and_is_a_sweep_constraint(
+    tmp_path: Path,
+) -> None:
+    metrics = {"pc": {"metric": f"{K}:PerCoordinate"}, "worst": {"metric": f"{K}:WorstRms"}}
+    p = ch4(tmp_path, metrics=metrics, checks=[{"metric": "pc", "max": [10.0]}])
+    rep = run(load(p), None, record=False)
+    assert isinstance(rep.values["pc"], list) and len(rep.values["pc"]) == 1
+    assert rep.checks[0].passed
+    sweep = tmp_path / "sw.yaml"
+    sweep.write_text(yaml.safe_dump({
+        "schema_version": 1, "name": "sw", "base": str(p), "budget": 2, "seed": 1,
+        "sampler": "random", "cost": "worst",
+        "gains": {"k": {"low": 5.0, "high": 15.0}},
+        "constraints": [{"metric": "pc", "max": [100.0]}],
+    }))  # fmt: skip
+    assert main(["sweep", str(sweep), "--workers", "1", "--out", str(tmp_path / "s")]) == 0
+    lines = (tmp_path / "s" / "results.jsonl").read_text().splitlines()
+    assert len(lines) == 2 and all('"worst"' in ln for ln in lines)

@@ -145,7 +145,7 @@ def test_a_users_law_is_reported_beside_the_seeds(built: dict) -> None:
     assert (built["out"] / "ch2" / "beside.png").stat().st_size > 10_000
     own = run(load(built["user"]), out=None, record=False)
     n = ch2.method_numbers(own.result, load(ch2.scenario_path(ch2.BY_KEY["rise"])).windows)
-    row = [ln for ln in md.splitlines() if ln.startswith("| consensus_pd.law:ConsensusPD |")]
+    row = [ln for ln in md.splitlines() if ln.startswith("| ch2_sync_consensus_pd |")]
     assert len(row) == 1
     cells = [c.strip() for c in row[0].strip("|").split("|")]
     assert cells[3] == f"{n.J:.4g}"  # its J, as its own run computes it

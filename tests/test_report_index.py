@@ -119,3 +119,17 @@ def test_value_claim_rule() -> None:
     assert not value_claim("T", "c", 10.0, 11.01).holds
     assert not value_claim("T", "c", 10.0, math.nan).holds
     assert value_claim("T", "c", -2.0, -1.81).holds
+
+
+def test_a_statements_verdict_is_its_inequality(index: dict) -> None:
+    """Rows whose ours reads "x < y" or "x > y" (the orderings of Tables 4-3 and 5-2, Sec.
+    5.6): yes exactly when the inequality holds for our numbers."""
+    checked = 0
+    for r in index["rows"]:
+        m = re.fullmatch(r"(?:J )?(-?[\d.]+(?:e[-+]?\d+)?) ([<>]) (-?[\d.]+(?:e[-+]?\d+)?)", r[3])
+        if not m:
+            continue
+        x, op, y = float(m.group(1)), m.group(2), float(m.group(3))
+        assert (r[4] == "yes") == (x < y if op == "<" else x > y), r
+        checked += 1
+    assert checked >= 6

@@ -4,6 +4,7 @@ an entry point of the group "mjsync.channels"; its spec is validated by its own 
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Annotated, Any
 
 from pydantic import Field, SerializationInfo, ValidationError, WrapSerializer, WrapValidator
@@ -24,7 +25,17 @@ from mjsync.plugins import PluginError, Registry
 CHANNELS: dict[str, type[ChannelModel]] = {
     c.name: c for c in (Ideal, Constant, Jitter, ExprDelay, Loss)
 }
-CHANNEL_MODELS = Registry("channel model", "mjsync.channels", ChannelModel, lambda: CHANNELS)
+
+
+def _spec_of(cls: type) -> str | None:
+    spec = getattr(cls, "Spec", None)
+    if not (isinstance(spec, type) and issubclass(spec, ChannelSpec)):
+        return f"{cls.__qualname__}.Spec is not a mjsync.channels.ChannelSpec subclass"
+    return None
+
+
+CHANNEL_MODELS = Registry("channel model", "mjsync.channels", ChannelModel, lambda: CHANNELS,
+                          required=("name", "kernel"), check=_spec_of)  # fmt: skip
 
 
 def get_channel(name: str) -> type[ChannelModel]:
@@ -42,11 +53,11 @@ def _plugin_spec(v: Any, handler: Any) -> Any:
         return model.Spec.model_validate(v)  # its `model` stays the name the file gives
     except PluginError as e:
         raise ValueError(str(e)) from None
-    except ValidationError as e:
-        first = e.errors()[0]
-        where = ".".join(str(p) for p in first["loc"])
-        raise ValueError(f"channel model {name!r}: {where + ': ' if where else ''}"
-                         f"{first['msg']}") from None  # fmt: skip
+    except ValidationError as e:  # said as a built-in's spec error is (key path and reason)
+        from mjsync.scenario import first_error
+
+        err = first_error(Path(name), e)
+        raise ValueError(f"channel model {name!r}: {err.path}: {err.reason}") from None
 
 
 def _dump_spec(v: Any, handler: Any, info: SerializationInfo) -> Any:

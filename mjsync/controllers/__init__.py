@@ -15,7 +15,8 @@ CONTROLLERS: dict[str, type[Law]] = {
     c.name: c for c in (Rise, NNAdaptive, SlidingMode, Containment, DelayedPD, Reputation)
 }
 # the built-ins, installed entry points of "mjsync.controllers", or package.module:Class
-LAWS = Registry("controller", "mjsync.controllers", Law, lambda: CONTROLLERS)
+LAWS = Registry("controller", "mjsync.controllers", Law, lambda: CONTROLLERS,
+                required=("name", "GainsModel", "control_kernel"))  # fmt: skip
 
 
 def get_law(name: str) -> type[Law]:

@@ -24,6 +24,7 @@ import mujoco
 import numba
 import numpy as np
 
+from mjsync.disturbances import DisturbanceModel, Source
 from mjsync.expr import ExprError, VectorExpr
 from mjsync.loop.abi import HOOK, Compiled
 
@@ -98,7 +99,7 @@ class Disturbance(Hook):
 
     def __init__(
         self,
-        exprs: Sequence[VectorExpr | None],
+        exprs: Sequence[VectorExpr | Source | None],
         dadr: np.ndarray,
         dt: float,
         n_sub: int,
@@ -107,7 +108,7 @@ class Disturbance(Hook):
         self.m = dadr.shape[1]
         self.dt, self.n_sub = dt, n_sub
         self.names = list(names)  # the agents', for errors
-        self.unique: list[VectorExpr] = []
+        self.unique: list[VectorExpr | DisturbanceModel] = []
         cols, seen = [], {}
         for e in exprs:
             if e is None:
@@ -116,7 +117,7 @@ class Disturbance(Hook):
             key = e.texts
             if key not in seen:
                 seen[key] = len(self.unique)
-                self.unique.append(e)
+                self.unique.append(e.make(self.m) if isinstance(e, Source) else e)
             cols.append(seen[key])
         self.cols = np.array(cols, dtype=np.int64)
         self.groups = _groups(self.cols)
@@ -124,18 +125,23 @@ class Disturbance(Hook):
 
     def table(self, k0: int, k1: int) -> np.ndarray:
         """d at every physics step of control steps k0..k1-1: (steps, n_unique * m)."""
-        t = np.arange(k0 * self.n_sub, k1 * self.n_sub) * self.dt
+        j0, j1 = k0 * self.n_sub, k1 * self.n_sub
         if not self.unique:
-            return np.zeros((len(t), 1))
-        return np.ascontiguousarray(np.concatenate(self._evaluate(t), axis=1))
+            return np.zeros((j1 - j0, 1))
+        return np.ascontiguousarray(np.concatenate(self._evaluate(j0, j1, 1), axis=1))
 
-    def _evaluate(self, t: np.ndarray) -> list[np.ndarray]:
-        """Each distinct disturbance at times t; ExprError naming its agents if one is not
-        finite there."""
+    def _evaluate(self, j0: int, j1: int, every: int) -> list[np.ndarray]:
+        """Each distinct disturbance at every `every`-th physics step of j0..j1-1 (a model:
+        as it was applied, `DisturbanceModel.at_steps`); ExprError naming its agents if one
+        is not finite there."""
+        t = np.arange(j0, j1, every) * self.dt
         out = []
         for u, e in enumerate(self.unique):
             try:
-                out.append(e.evaluate(t))
+                if isinstance(e, DisturbanceModel):
+                    out.append(e.at_steps(j0, j1, self.dt)[::every])
+                else:
+                    out.append(e.evaluate(t))
             except ExprError as err:
                 who = ", ".join(self.names[i] for i in np.flatnonzero(self.cols == u))
                 raise ExprError(f"the disturbance of {who or 'an agent'}: {err}") from None
@@ -148,10 +154,9 @@ class Disturbance(Hook):
         """(n, N, m) d of every agent at control steps 0..n-1 (their first physics steps, the
         times the loop's tables give them)."""
         out = np.zeros((n, len(self.cols), self.m))
-        if not self.unique:
+        if not self.unique or n == 0:
             return out
-        t = np.arange(n) * self.n_sub * self.dt
-        table = np.concatenate(self._evaluate(t), axis=1)
+        table = np.concatenate(self._evaluate(0, (n - 1) * self.n_sub + 1, self.n_sub), axis=1)
         for u, agents in self.groups:
             if u >= 0:
                 out[:, agents] = table[:, None, u * self.m : (u + 1) * self.m]

@@ -23,7 +23,10 @@ PLANTS: dict[str, Plant] = {
 
 # the built-ins, installed entry points of "mjsync.plants", or package.module:Class (a Plant
 # subclass whose `model_file` is an absolute path to its MJCF)
-PLANT_KINDS = Registry("plant kind", "mjsync.plants", Plant, lambda: PLANTS, instances=True)
+PLANT_KINDS = Registry(
+    "plant kind", "mjsync.plants", Plant, lambda: PLANTS, instances=True,
+    required=("kind", "coords", "joints", "actuators", "Params", "model_file"),
+)  # fmt: skip
 
 
 def get_plant(kind: str) -> Plant:

@@ -77,6 +77,16 @@ def value_claim(where: str, claim: str, seed: float, ours: float, unit: str = ""
     return Claim(where, claim, f"{fmt(seed, digits)}{u}", f"{fmt(ours, digits)}{u}", ok, note)
 
 
+def bound_claim(where: str, claim: str, seed: str, value: float, unit: str,
+                window: tuple[float, float], bound: float) -> Claim:  # fmt: skip
+    """A result the seed states without a number, held to our bound: max `value` over the
+    window at most `bound`."""
+    from mjsync.report.text import fmt
+
+    ours = f"max {fmt(value, 3)} {unit} over [{window[0]:g}, {window[1]:g}] s"
+    return Claim(where, claim, seed, ours, value <= bound, f"holds: <= {bound:g} {unit}")
+
+
 @dataclass(frozen=True)
 class Built:
     """What a chapter's build wrote, the lines the command prints, and the seed's claims

@@ -10,7 +10,7 @@ import numpy as np
 from mjsync import __version__
 from mjsync import metrics as met
 from mjsync.job import RunReport
-from mjsync.report import Built, Claim, run_packaged
+from mjsync.report import Built, bound_claim, run_packaged
 from mjsync.report.plots import Panel, panel_figure
 from mjsync.report.text import embedded, fmt, md_table, revision, shown, this_commit, write_markdown
 
@@ -119,12 +119,9 @@ def build(out: Path, sweeps: Path) -> Built:
     printed = ["auvs: Sec. 3.4, ours"]
     printed += [f"  {row[0]:<48} {row[2]:>9}  {row[3]}" for row in rows]
     printed.append("  wrote " + ", ".join(str(f) for f in [md, *figs]))
-    claims = []
-    for name, unit, bound, seed in ROWS[:2]:  # the two the seed claims, against our bounds
-        w = rep.loaded.windows[name]
-        v = float(rep.values[name])  # type: ignore[arg-type]
-        claims.append(Claim("Sec. 3.4, Figs. 3-2, 3-3", CLAIMED[name], seed,
-                            f"max {fmt(v, 3)} {unit} over [{w[0]:g}, {w[1]:g}] s",
-                            v <= float(bound.removeprefix("<= ")),
-                            f"holds: {bound} {unit}"))  # fmt: skip
+    claims = [  # the two the seed claims, against our bounds
+        bound_claim("Sec. 3.4, Figs. 3-2, 3-3", CLAIMED[name], seed, float(rep.values[name]),  # type: ignore[arg-type]
+                    unit, rep.loaded.windows[name], float(bound.removeprefix("<= ")))
+        for name, unit, bound, seed in ROWS[:2]
+    ]  # fmt: skip
     return Built([md, *figs], printed, claims)

@@ -110,7 +110,8 @@ def section(seed_runs: Sequence[Any], numbers: Mapping[str, Any], users: Sequenc
              f"`{shown(r.loaded.file)}`", numbers[r.method.key], j_rise)
         for r in seed_runs
     ]  # fmt: skip
-    rows += [_row(u.label, u.label, f"`{shown(u.loaded.file)}`", u.numbers, j_rise) for u in users]
+    rows += [_row(u.loaded.spec.name, u.label, f"`{shown(u.loaded.file)}`", u.numbers, j_rise)
+             for u in users]  # fmt: skip
     fig = figure(seed_runs, users, folder / "beside.png")
     w = seed_runs[0].loaded.windows
     md = [
@@ -140,7 +141,7 @@ def figure(seed_runs: Sequence[Any], users: Sequence[UserRun], path: Path) -> Pa
     rise = next(r for r in seed_runs if r.method.key == "rise")
     t = rise.result.t
     laws = [(f"{r.method.ref} {r.method.label}", r.result) for r in seed_runs]
-    laws += [(u.label, u.result) for u in users]
+    laws += [(u.loaded.spec.name, u.result) for u in users]
     worst = np.stack([np.linalg.norm(res.error, axis=2).max(axis=1) for _, res in laws], axis=1)
     panels = [Panel("(a) every law: max_i ‖q_L − q_i‖, log scale", t, worst,
                     [name for name, _ in laws], log=True, ylabel="rad")]  # fmt: skip

@@ -23,8 +23,7 @@ from mjsync import __version__
 from mjsync import metrics as met
 from mjsync.job import RunReport
 from mjsync.paths import scenarios_dir
-from mjsync.report import Built, beside, effort, run_scenario, value_claim
-from mjsync.report import Claim as IndexClaim
+from mjsync.report import Built, Claim, beside, effort, run_scenario, value_claim
 from mjsync.report import analysis as an
 from mjsync.report.plots import Panel, panel_figure
 from mjsync.report.sweeps import SweepStatus, describe, gains_match, read_sweep_status
@@ -214,7 +213,7 @@ def rankings(numbers: Mapping[str, MethodNumbers]) -> list[Ranking]:
 
 
 @dataclass(frozen=True)
-class Claim:
+class Reading:
     figure: str
     seed: str  # what the seed's text says
     ours: str  # what our numbers say
@@ -225,14 +224,14 @@ def _ratio(a: float, b: float) -> float:
     return a / b if b > 0 else math.inf
 
 
-def seed_claims(numbers: Mapping[str, MethodNumbers]) -> list[Claim]:
+def seed_claims(numbers: Mapping[str, MethodNumbers]) -> list[Reading]:
     """The seed's qualitative statements on Figs. 2-2 .. 2-5 (Sec. 2.4 text), each checked
     against our numbers."""
     nn, smc, rise = numbers["nn"], numbers["smc"], numbers["rise"]
     out = []
     ratios = [_ratio(a, b) for a, b in zip(smc.hf_fraction, rise.hf_fraction, strict=True)]
     out.append(
-        Claim(
+        Reading(
             "2-4, 2-5",
             "[2, Sec. IV] switches at high frequency; the proposed effort is continuous with "
             "lower frequency content",
@@ -247,7 +246,7 @@ def seed_claims(numbers: Mapping[str, MethodNumbers]) -> list[Claim]:
         )
     )
     out.append(
-        Claim(
+        Reading(
             "2-2, 2-3",
             "[2, Sec. IV] synchronizes more slowly than the proposed controller",
             f"max_i ‖q_L − q_i‖ ≤ {SETTLE_TOL:g} rad from t = {fmt(smc.settling_time, 3)} s "
@@ -259,7 +258,7 @@ def seed_claims(numbers: Mapping[str, MethodNumbers]) -> list[Claim]:
     worst = an.ranking(residuals)[-1]
     w0, w1 = nn.residual_window
     out.append(
-        Claim(
+        Reading(
             "2-2a",
             "[1] keeps a residual error (bounded, not asymptotic, convergence)",
             f"RMS ‖q_L − q_i‖ over [{w0:g}, {w1:g}] s: "
@@ -270,7 +269,7 @@ def seed_claims(numbers: Mapping[str, MethodNumbers]) -> list[Claim]:
     )
     use = max(smc.bound_use)
     out.append(
-        Claim(
+        Reading(
             "2-4",
             "[2, Sec. IV]'s effort is near the bound |u| ≤ [500, 150] N m",
             f"[2, Sec. IV] max|u| = {fmt(smc.max_abs_u)} N m, {100 * use:.0f} % of the bound "
@@ -281,7 +280,7 @@ def seed_claims(numbers: Mapping[str, MethodNumbers]) -> list[Claim]:
     return out
 
 
-def index_claims(numbers: Mapping[str, MethodNumbers]) -> list[IndexClaim]:
+def index_claims(numbers: Mapping[str, MethodNumbers]) -> list[Claim]:
     """Table 2-2's numbers, its rankings and ratio, and the seed's readings of Figs. 2-2 to
     2-5, each beside ours (reports/index.md)."""
     why = "gains: each method's best of its 10,000-sample sweep (the seed's protocol)"
@@ -294,13 +293,13 @@ def index_claims(numbers: Mapping[str, MethodNumbers]) -> list[IndexClaim]:
                                n.max_u_norm, "N m"))  # fmt: skip
     for rk in rankings(numbers):
         name = "J" if rk.metric == "J" else "max‖u‖"
-        out.append(IndexClaim("Table 2-2", f"the methods ranked by {name} (least first)",
+        out.append(Claim("Table 2-2", f"the methods ranked by {name} (least first)",
                          " < ".join(BY_KEY[k].ref for k in rk.seed),
                          " < ".join(BY_KEY[k].ref for k in rk.ours), rk.agrees))  # fmt: skip
     seed_ratio = float(BY_KEY["rise"].seed_J) / min(float(BY_KEY[k].seed_J) for k in ("nn", "smc"))
     out.append(value_claim("Table 2-2", "J(proposed) / min(J([1]), J([2, Sec. IV]))",
                            seed_ratio, rise_ratio(numbers), digits=3))  # fmt: skip
-    out += [IndexClaim(f"Fig. {c.figure}", c.seed, "stated (Sec. 2.4)", c.ours, c.agrees)
+    out += [Claim(f"Fig. {c.figure}", c.seed, "stated (Sec. 2.4)", c.ours, c.agrees)
             for c in seed_claims(numbers)]  # fmt: skip
     return out
 

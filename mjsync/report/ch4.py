@@ -417,10 +417,14 @@ def index_claims(ex: dict[str, dict[str, RunReport]], J: dict[str, float],
     out = []
     for tau, reps in ex.items():
         for v, rep in reps.items():
-            checks = "; ".join(c.bound for c in rep.checks)
+            checked = "; ".join(f"{c.name} {c.bound}" for c in rep.checks)
+            holds, ours = rep.passed and bool(rep.checks), _outcome(rep)
+            if CLAIMS_422[tau, v].endswith("than (a)"):  # the comparison itself, too
+                err = {x: float(reps[x].values["final_tracking_error"]) for x in ("a", v)}  # type: ignore[arg-type]
+                holds = holds and err[v] < err["a"]
+                ours += f" against (a)'s {fmt(err['a'], 3)}"
             out.append(Claim("Sec. 4.2.2, Fig. 4-2", f"({v}) at tau = {tau} s",
-                             CLAIMS_422[tau, v], _outcome(rep), rep.passed,
-                             f"checked: {rep.checks[0].name} {checks}"))  # fmt: skip
+                             CLAIMS_422[tau, v], ours, holds, f"checked: {checked}"))  # fmt: skip
     scale = "the seed's J are about 35 x ours throughout (ch4.md): its relative claims count"
     for v in EXAMPLES:
         out.append(value_claim("Table 4-3", f"({v}): J", SEED_TABLE[v][4], J[v], note=scale))

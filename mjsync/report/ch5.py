@@ -208,10 +208,17 @@ def index_claims(w: RunReport, alt: RunReport, facts: dict) -> list[Claim]:
                        note=why.get(k, ""))
            for k, (a, b) in (("J_40_60", (40, 60)), ("J_100_120", (100, 120)),
                              ("J_160_180", (160, 180)))]  # fmt: skip
-    out.append(Claim("Table 5-2", "the fault raises J, the weight updates bring it back",
-                     "8.68 > 4.64 > 4.30 (J(100, 120), J(40, 60), J(160, 180))",
-                     "the scenario's checks: " + "; ".join(f"{c.name} {c.bound}" for c in w.checks),
-                     w.passed))  # fmt: skip
+    j40, j100, j160 = (float(v[k]) for k in ("J_40_60", "J_100_120", "J_160_180"))  # type: ignore[arg-type]
+    s40, s100, s160 = SEED_J["J_40_60"], SEED_J["J_100_120"], SEED_J["J_160_180"]
+    for claim, seed, ours, holds in (
+        ("the fault raises J: J(100, 120) > J(40, 60)", f"{s100:g} > {s40:g}",
+         f"{fmt(j100, 4)} > {fmt(j40, 4)}", j100 > j40),
+        ("the weight updates lower it: J(160, 180) < J(100, 120)", f"{s160:g} < {s100:g}",
+         f"{fmt(j160, 4)} < {fmt(j100, 4)}", j160 < j100),
+        ("to below its value before the fault: J(160, 180) < J(40, 60)", f"{s160:g} < {s40:g}",
+         f"{fmt(j160, 4)} < {fmt(j40, 4)}", j160 < j40),
+    ):  # fmt: skip
+        out.append(Claim("Table 5-2", claim, seed, ours, holds))
     for k, what in (("J_100_120", "the fault raises J by"), ("J_160_180", "after the updates")):
         out.append(value_claim("Table 5-2", f"{what}: J / J(40, 60)",
                                SEED_J[k] / SEED_J["J_40_60"], float(v[k]) / float(v["J_40_60"]),  # type: ignore[arg-type]

@@ -17,7 +17,7 @@ import numpy as np
 from mjsync import __version__
 from mjsync import metrics as met
 from mjsync.job import RunReport
-from mjsync.report import Built, Claim, run_packaged
+from mjsync.report import Built, Claim, bound_claim, run_packaged
 from mjsync.report import analysis as an
 from mjsync.report.plots import Panel, panel_figure
 from mjsync.report.text import fmt, md_table, revision, shown, this_commit
@@ -245,13 +245,10 @@ def build(out: Path, sweeps: Path) -> Built:
 
 def index_claims(rep: RunReport) -> list[Claim]:
     """The seed's formation result (it gives no number): ours against the acceptance bounds."""
-    out = []
-    for key, what, unit in (("formation_error_pos", "position", "m"),
-                            ("formation_error_yaw", "heading", "rad")):  # fmt: skip
-        w = rep.loaded.windows[key]
-        v = float(rep.values[key])  # type: ignore[arg-type]
-        out.append(Claim("Sec. 2.5.2, Fig. 2-8", f"the four ships form the formation ({what})",
-                         "converges (no number)",
-                         f"max error {fmt(v, 3)} {unit} over [{w[0]:g}, {w[1]:g}] s",
-                         v <= BOUNDS[key], f"holds: <= {BOUNDS[key]:g} {unit}"))  # fmt: skip
-    return out
+    return [
+        bound_claim("Sec. 2.5.2, Fig. 2-8", f"the four ships form the formation ({what})",
+                    "converges (no number)", float(rep.values[key]), unit,  # type: ignore[arg-type]
+                    rep.loaded.windows[key], BOUNDS[key])
+        for key, what, unit in (("formation_error_pos", "position", "m"),
+                                ("formation_error_yaw", "heading", "rad"))
+    ]  # fmt: skip

@@ -43,15 +43,14 @@ from mjsync.controllers import get_law
 from mjsync.expr import ExprError
 from mjsync.names import did_you_mean, unknown
 from mjsync.paths import resolve_scenario, resolve_sweep
-from mjsync.plants.base import Plant
 from mjsync.rng import stream
 from mjsync.scenario import (
-    VECTOR_METRICS,
     CheckSpec,
     Loaded,
     ScenarioError,
     Strict,
     first_error,
+    is_vector,
     load,
     locate,
     metric_names,
@@ -266,12 +265,19 @@ def _check_gains(file: Path, spec: SweepSpec, base: Loaded) -> None:
                     ) from None
 
 
-def _check_metrics(file: Path, spec: SweepSpec, plant: Plant, controller: str) -> None:
+def _check_metrics(file: Path, spec: SweepSpec, base: Loaded) -> None:
     """The cost and constraints name metrics a sample reports (a vehicle's too, except
-    contacts: a sample is not replayed through collision detection)."""
-    names = [n for n in metric_names(plant, controller) if n != "contacts"]
+    contacts: a sample is not replayed through collision detection; the base scenario's
+    named instances, a user's metrics among them)."""
+    plant, inst = base.plant, base.instances
+    names = [n for n in metric_names(plant, base.spec.controller.type) if n != "contacts"]
+    names += [n for n in inst if n not in names]
+
+    def vector(n: str) -> bool:
+        return is_vector(inst[n].base if n in inst else n)
+
     m = plant.m
-    scalar = [n for n in names if n not in VECTOR_METRICS]
+    scalar = [n for n in names if not vector(n)]
     if not cost.is_metric(spec.cost):
         try:
             cost.check(spec.cost, scalar)
@@ -279,7 +285,7 @@ def _check_metrics(file: Path, spec: SweepSpec, plant: Plant, controller: str) -
             raise ScenarioError(file, "cost", f"{e} (metrics: {', '.join(scalar)})") from None
     elif spec.cost not in names:
         raise ScenarioError(file, "cost", unknown("metric", spec.cost, names, "metrics"))
-    elif spec.cost in VECTOR_METRICS:
+    elif vector(spec.cost):
         raise ScenarioError(
             file, "cost", f"{spec.cost} is one number per coordinate; the cost must be a number"
         )
@@ -292,9 +298,9 @@ def _check_metrics(file: Path, spec: SweepSpec, plant: Plant, controller: str) -
             raise ScenarioError(file, f"constraints[{k}]", "a constraint needs max, min or both")
         for key in ("max", "min"):
             b = getattr(c, key)
-            vector = c.metric in VECTOR_METRICS
-            if isinstance(b, list) and (not vector or len(b) != m):
-                want = f"a list of {m} bounds" if vector else "one number"
+            vec = vector(c.metric)
+            if isinstance(b, list) and (not vec or len(b) != m):
+                want = f"a list of {m} bounds" if vec else "one number"
                 raise ScenarioError(file, f"constraints[{k}].{key}", f"{c.metric} takes {want}")
             for v in b if isinstance(b, list) else [b]:
                 if v is not None and not math.isfinite(v):
@@ -329,7 +335,7 @@ def _load_sweep(file: Path, budget: int | None) -> Sweep:
     # validated spec as the user set it, which parses back to the same spec.
     base_raw = base.spec.model_dump(mode="json", exclude_unset=True, by_alias=True)
     _check_gains(file, spec, base)
-    _check_metrics(file, spec, base.plant, base.spec.controller.type)
+    _check_metrics(file, spec, base)
     size = None
     if spec.sampler == "grid":
         size = grid_size(spec)

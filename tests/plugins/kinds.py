@@ -111,6 +111,24 @@ class Sines(DisturbanceModel):
         return self.a * np.sin(p.omega * t[:, None] + self.phi)
 
 
+class NoiseParams(DisturbanceParams):
+    sigma: float = Field(gt=0, description="N, per coordinate and physics step")
+
+
+class Noise(DisturbanceModel):
+    """White noise drawn inside d, step by step: what a run applies must be what it records,
+    and the same in every run of the scenario."""
+
+    name: ClassVar[str] = "noise"
+    Params: ClassVar[type[DisturbanceParams]] = NoiseParams
+    description: ClassVar[str] = "Gaussian noise at every physics step"
+
+    def d(self, t: np.ndarray) -> np.ndarray:
+        p = self.params
+        assert isinstance(p, NoiseParams)
+        return self.rng.normal(0.0, p.sigma, (len(t), self.m))
+
+
 # ------------------------------------------------------------------ a metric
 class WorstRms(Metric):
     name: ClassVar[str] = "worst_rms"
@@ -120,3 +138,42 @@ class WorstRms(Metric):
         keep = (result.t >= window[0] - 1e-9) & (result.t <= window[1] + 1e-9)
         e = result.error[keep]
         return float(np.sqrt(np.mean(e**2, axis=0)).max()) if len(e) else float("nan")
+
+
+class PerCoordinate(Metric):
+    name: ClassVar[str] = "per_coordinate"
+    description: ClassVar[str] = "per coordinate: max over followers of the error's RMS"
+    vector: ClassVar[bool] = True
+
+    def __call__(self, result: Result, window: tuple[float, float]) -> list[float]:
+        keep = (result.t >= window[0] - 1e-9) & (result.t <= window[1] + 1e-9)
+        return list(np.sqrt(np.mean(result.error[keep] ** 2, axis=0)).max(axis=0))
+
+
+# ------------------------------------------------------------------ broken on purpose
+class Garbage(Metric):
+    name: ClassVar[str] = "garbage"
+
+    def __call__(self, result: Result, window: tuple[float, float]) -> float:
+        return "abc"  # type: ignore[return-value]
+
+
+class Raises(Metric):
+    name: ClassVar[str] = "raises"
+
+    def __call__(self, result: Result, window: tuple[float, float]) -> float:
+        raise RuntimeError("no such data")
+
+
+class BadWindow(Metric):
+    name: ClassVar[str] = "bad_window"
+    window: ClassVar[str] = "bogus"
+
+
+class NoSpec(ChannelModel):
+    name: ClassVar[str] = "no_spec"
+    kernel: ClassVar[object] = staticmethod(read_held)
+
+
+class NoD(DisturbanceModel):
+    name: ClassVar[str] = "no_d"
