@@ -445,14 +445,6 @@ def index_claims(ex: dict[str, dict[str, RunReport]], J: dict[str, float],
 
 def _text(ex, arms, J, per_channel, grids, refine, refine_pc, scan, k_unstable, figs) -> list[str]:
     rev = revision(this_commit())
-    claims = {
-        ("0.2", "a"): "bounded convergence",
-        ("0.2", "b"): "asymptotic convergence",
-        ("0.2", "c"): "considerably better than (a)",
-        ("0.5", "a"): "still stable",
-        ("0.5", "b"): "unstable",
-        ("0.5", "c"): "unstable",
-    }
     ex_rows = []
     for tau, reps in ex.items():
         for v, rep in reps.items():
@@ -463,7 +455,7 @@ def _text(ex, arms, J, per_channel, grids, refine, refine_pc, scan, k_unstable, 
                     tau,
                     fmt(rep.values["final_tracking_error"], 3),
                     "no" if r.divergence is None else f"at t = {r.divergence.t:.2f} s",
-                    claims[tau, v],
+                    CLAIMS_422[tau, v],
                 ]
             )
     table = []
