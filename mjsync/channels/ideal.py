@@ -8,7 +8,7 @@ from typing import ClassVar, Literal
 import numba
 
 from mjsync.channels.base import ChannelModel, ChannelSpec
-from mjsync.loop.abi import CHANNEL
+from mjsync.loop.abi import CHANNEL, U8
 
 
 class IdealSpec(ChannelSpec):
@@ -19,13 +19,14 @@ class IdealSpec(ChannelSpec):
 def read_ideal(t, k, lo, hi, hist, hist_t, head, count, edges, senders, params, draws, state,
                out, out_t):  # fmt: skip
     """out[b, e, lo:hi] = hist[b, sender(e), head, lo:hi] for the edges e of this group."""
-    for b in range(out.shape[0]):
-        for g in range(edges.shape[0]):
-            e = edges[g]
-            s = senders[e]
-            for f in range(lo, hi):
-                out[b, e, f] = hist[b, s, head, f]
-            out_t[b, e] = hist_t[head]
+    h = U8(head)  # unsigned indices (mjsync.loop.abi.U8)
+    for b in range(U8(out.shape[0])):
+        for g in range(U8(edges.shape[0])):
+            e = U8(edges[g])
+            s = U8(senders[e])
+            for f in range(U8(lo), U8(hi)):
+                out[b, e, f] = hist[b, s, h, f]
+            out_t[b, e] = hist_t[h]
 
 
 class Ideal(ChannelModel):

@@ -28,7 +28,7 @@ import numba
 import numpy as np
 from pydantic import BaseModel, ConfigDict
 
-from mjsync.loop.abi import LAW, Compiled
+from mjsync.loop.abi import LAW, U8, Compiled
 
 Array = np.ndarray
 
@@ -210,16 +210,18 @@ def weight_sum(w: Array, off: Array) -> Array:
 
 
 # ------------------------------------------------------------------ numba: the same sums
+# (indices unsigned where they are known >= 0: mjsync.loop.abi.U8)
 @numba.njit(cache=True, inline="always")
 def consensus_at(bb, i, c, x, xo, inbox, a, eoff, lead, lo, b, poff):
     """Entry c of consensus() for lane bb, follower i: own field at x[bb, i, xo + c], the
     messages' at inbox[bb, e, xo + c] and lead[bb, p, lo + c]."""
-    own = x[bb, i, xo + c]
+    ub, ui, ux, ul = U8(bb), U8(i), U8(xo + c), U8(lo + c)
+    own = x[ub, ui, ux]
     s = 0.0
-    for e in range(eoff[i], eoff[i + 1]):
-        s += a[bb, e] * (inbox[bb, e, xo + c] - own)
-    for p in range(poff[i], poff[i + 1]):
-        s += b[bb, p] * (lead[bb, p, lo + c] - own)
+    for e in range(U8(eoff[ui]), U8(eoff[ui + U8(1)])):
+        s += a[ub, e] * (inbox[ub, e, ux] - own)
+    for p in range(U8(poff[ui]), U8(poff[ui + U8(1)])):
+        s += b[ub, p] * (lead[ub, p, ul] - own)
     return s
 
 
@@ -227,33 +229,36 @@ def consensus_at(bb, i, c, x, xo, inbox, a, eoff, lead, lo, b, poff):
 def consensus_pair_at(bb, i, c, x, inbox, a, eoff, lead, b, poff, m):
     """(consensus_at of field c, of field m + c) in one pass over the edges: e1 and e1' of
     (2-5) for entry c; each sum adds the same terms in the same order as consensus_at."""
-    own, own_d = x[bb, i, c], x[bb, i, m + c]
+    ub, ui, uc, um = U8(bb), U8(i), U8(c), U8(m)
+    own, own_d = x[ub, ui, uc], x[ub, ui, um + uc]
     s, sd = 0.0, 0.0
-    for e in range(eoff[i], eoff[i + 1]):
-        w = a[bb, e]
-        s += w * (inbox[bb, e, c] - own)
-        sd += w * (inbox[bb, e, m + c] - own_d)
-    for p in range(poff[i], poff[i + 1]):
-        w = b[bb, p]
-        s += w * (lead[bb, p, c] - own)
-        sd += w * (lead[bb, p, m + c] - own_d)
+    for e in range(U8(eoff[ui]), U8(eoff[ui + U8(1)])):
+        w = a[ub, e]
+        s += w * (inbox[ub, e, uc] - own)
+        sd += w * (inbox[ub, e, um + uc] - own_d)
+    for p in range(U8(poff[ui]), U8(poff[ui + U8(1)])):
+        w = b[ub, p]
+        s += w * (lead[ub, p, uc] - own)
+        sd += w * (lead[ub, p, um + uc] - own_d)
     return s, sd
 
 
 @numba.njit(cache=True, inline="always")
 def neighbour_sum_at(bb, i, own, fo, inbox, a, eoff):
     """neighbour_sum() entry for lane bb, follower i, published field index fo."""
+    ub, ui, uf = U8(bb), U8(i), U8(fo)
     s = 0.0
-    for e in range(eoff[i], eoff[i + 1]):
-        s += a[bb, e] * (own - inbox[bb, e, fo])
+    for e in range(U8(eoff[ui]), U8(eoff[ui + U8(1)])):
+        s += a[ub, e] * (own - inbox[ub, e, uf])
     return s
 
 
 @numba.njit(cache=True, inline="always")
 def weight_sum_at(bb, i, w, off):
+    ub, ui = U8(bb), U8(i)
     s = 0.0
-    for e in range(off[i], off[i + 1]):
-        s += w[bb, e]
+    for e in range(U8(off[ui]), U8(off[ui + U8(1)])):
+        s += w[ub, e]
     return s
 
 

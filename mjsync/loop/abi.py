@@ -51,6 +51,10 @@ f8_3 = types.float64[:, :, ::1]
 f8_4 = types.float64[:, :, :, ::1]
 i8_1 = types.int64[::1]
 
+# An index known to be >= 0, cast to this in a hot loop, is used as is: numba tests a signed
+# index for < 0 (and wraps it) at every access (docs/loop.md: 1 us of a 32-ship step).
+U8 = types.uint64
+
 LAW = types.void(
     f8, f8, f8_3, f8_3, f8_2, f8_2, i8_1, f8_3, f8_2, f8_2, i8_1, f8_3, f8_3, i8_1, f8_3
 )

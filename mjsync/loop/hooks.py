@@ -26,7 +26,7 @@ import numpy as np
 
 from mjsync.disturbances import DisturbanceModel, Source
 from mjsync.expr import ExprError, VectorExpr
-from mjsync.loop.abi import HOOK, Compiled
+from mjsync.loop.abi import HOOK, U8, Compiled
 
 Stage = Literal["before_substep", "after_control", "after_step"]
 STAGES: tuple[Stage, ...] = ("before_substep", "after_control", "after_step")
@@ -85,8 +85,8 @@ def _disturb(k, j, t, lane, qpos, qvel, qfrc, xmat, nbad, u, fdata, idata):
     m = u.shape[1]
     for i in range(u.shape[0]):
         col = idata[nm + i]
-        for c in range(m):
-            qfrc[idata[i * m + c]] = -fdata[j, col * m + c] if col >= 0 else 0.0
+        for c in range(m):  # indices unsigned (mjsync.loop.abi.U8)
+            qfrc[U8(idata[i * m + c])] = -fdata[U8(j), U8(col * m + c)] if col >= 0 else 0.0
     return 0
 
 
@@ -192,8 +192,8 @@ def _state_bound(k, j, t, lane, qpos, qvel, qfrc, xmat, nbad, u, fdata, idata):
         return 1
     bound = fdata[0, 0]
     n = idata.shape[0] // 2
-    for a in range(n):
-        if not (abs(qpos[idata[a]]) <= bound and abs(qvel[idata[n + a]]) <= bound):
+    for a in range(n):  # indices unsigned (mjsync.loop.abi.U8)
+        if not (abs(qpos[U8(idata[a])]) <= bound and abs(qvel[U8(idata[n + a])]) <= bound):
             return 2
     return 0
 

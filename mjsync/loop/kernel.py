@@ -39,6 +39,7 @@ import math
 
 import numba
 
+from mjsync.loop.abi import U8
 from mjsync.loop.ffi import (
     AFRC,
     CTRL,
@@ -63,13 +64,14 @@ AFTER_CONTROL, AFTER_STEP = 1, 2
 def sense(sim, X, m):
     """X[b, i, :m] = qpos[qadr[i]], X[b, i, m:2m] = qvel[dadr[i]] for every lane b."""
     nq, nv, lanes, qadr, dadr = sim.nq, sim.nv, sim.lanes, sim.qadr, sim.dadr
-    for b in range(X.shape[0]):
+    M = U8(m)
+    for b in range(U8(X.shape[0])):
         qpos = f8_view(lanes[b, QPOS], nq)
         qvel = f8_view(lanes[b, QVEL], nv)
-        for i in range(X.shape[1]):
-            for c in range(m):
-                X[b, i, c] = qpos[qadr[i, c]]
-                X[b, i, m + c] = qvel[dadr[i, c]]
+        for i in range(U8(X.shape[1])):
+            for c in range(M):
+                X[b, i, c] = qpos[U8(qadr[i, c])]
+                X[b, i, M + c] = qvel[U8(dadr[i, c])]
 
 
 @numba.njit(cache=True, _nrt=False)
@@ -137,20 +139,21 @@ def _push(hist, hist_t, ring, h, c, s, rows, t, lo, hi):
     ring[h] = head
     ring[c] = min(ring[c] + 1, ring[s])
     hist_t[head] = t
-    for b in range(hist.shape[0]):
-        for i in range(hist.shape[1]):
-            for f in range(lo, hi):
-                hist[b, i, head, f] = rows[b, i, f]
+    hd = U8(head)
+    for b in range(U8(hist.shape[0])):
+        for i in range(U8(hist.shape[1])):
+            for f in range(U8(lo), U8(hi)):
+                hist[b, i, hd, f] = rows[b, i, f]
 
 
 @numba.njit(cache=True, _nrt=False)
 def _write(hist, ring, h, rows, lo, hi):
     """Write rows[..., lo:hi] into the newest slot (round 1 of the same control step)."""
-    head = ring[h]
-    for b in range(hist.shape[0]):
-        for i in range(hist.shape[1]):
-            for f in range(lo, hi):
-                hist[b, i, head, f] = rows[b, i, f]
+    hd = U8(ring[h])
+    for b in range(U8(hist.shape[0])):
+        for i in range(U8(hist.shape[1])):
+            for f in range(U8(lo), U8(hi)):
+                hist[b, i, hd, f] = rows[b, i, f]
 
 
 @numba.njit(cache=True, _nrt=False)
@@ -223,12 +226,13 @@ def run_chunk(k0, k1, timing, sim, net, law, chans, hooks, rec, leaders, loc, se
         kk = k - k0
         t = k * dt_c
         sense(sim, X, m)
-        for b in range(B):  # the true states, before any agent's estimate of its own
-            lid = lane_id[b]
-            for i in range(N):
-                for c in range(m):
-                    Q[k, lid, i, c] = X[b, i, c]
-                    QD[k, lid, i, c] = X[b, i, m + c]
+        uk, um = U8(k), U8(m)
+        for b in range(U8(B)):  # the true states, before any agent's estimate of its own
+            lid = U8(lane_id[b])
+            for i in range(U8(N)):
+                for c in range(um):
+                    Q[uk, lid, i, c] = X[b, i, c]
+                    QD[uk, lid, i, c] = X[b, i, um + c]
         if sensing.shape[0] > 0:
             sense_neighbours(X, net.inbox, net.inbox_t, net.inbox.shape[1] - sensing.shape[1],
                              sensing[kk], net.eoff, net.senders, t, m)  # fmt: skip
@@ -250,9 +254,10 @@ def run_chunk(k0, k1, timing, sim, net, law, chans, hooks, rec, leaders, loc, se
         any_stop = False
         for b in range(B):
             lid = lane_id[b]
-            for i in range(N):
-                for c in range(m):
-                    UR[k, lid, i, c] = U[b, i, c]
+            ulid = U8(lid)
+            for i in range(U8(N)):
+                for c in range(um):
+                    UR[uk, ulid, i, c] = U[U8(b), i, c]
             qpos = f8_view(lanes[b, QPOS], nq)
             qvel = f8_view(lanes[b, QVEL], nv)
             qfrc = f8_view(lanes[b, QFRC], nv)
@@ -272,9 +277,9 @@ def run_chunk(k0, k1, timing, sim, net, law, chans, hooks, rec, leaders, loc, se
             qfrc = f8_view(lanes[b, QFRC], nv)
             xmat = f8_view(lanes[b, XMAT], nx)
             ctrl = f8_view(lanes[b, CTRL], nu)
-            for i in range(N):
-                for c in range(m):
-                    ctrl[act[i, c]] = U[b, i, c]
+            for i in range(U8(N)):
+                for c in range(um):
+                    ctrl[U8(act[i, c])] = U[U8(b), i, c]
             for sub in range(n_sub):
                 j = kk * n_sub + sub
                 if split:

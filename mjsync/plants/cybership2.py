@@ -47,7 +47,7 @@ import numba
 import numpy as np
 from pydantic import Field
 
-from mjsync.loop.abi import HOOK
+from mjsync.loop.abi import HOOK, U8
 from mjsync.loop.hooks import Hook, Stage
 from mjsync.plants.base import AgentElements, Plant, PlantParams
 from mjsync.plants.hydro import Craft, DampingTerm, planar_acceleration
@@ -124,8 +124,9 @@ def _planar_hydrodynamics(k, j, t, lane, qpos, qvel, qfrc, xmat, nbad, u, fdata,
     (DAMP, CRAFT); idata = [dadr (N*3) | hull body id (N)]; J(psi) from the hull's xmat."""
     n_ag = u.shape[0]
     for i in range(n_ag):
-        d0, d1, d2 = idata[3 * i], idata[3 * i + 1], idata[3 * i + 2]
-        r9 = 9 * idata[3 * n_ag + i]
+        # unsigned: no wraparound test at each access (mjsync.loop.abi.U8)
+        d0, d1, d2 = U8(idata[3 * i]), U8(idata[3 * i + 1]), U8(idata[3 * i + 2])
+        r9 = U8(9 * idata[3 * n_ag + i])
         c, s = xmat[r9], xmat[r9 + 3]  # cos psi, sin psi
         xd, yd, r = qvel[d0], qvel[d1], qvel[d2]
         fx, fy, fn = u[i, 0] + qfrc[d0], u[i, 1] + qfrc[d1], u[i, 2] + qfrc[d2]
