@@ -100,11 +100,11 @@ class Expr(DisturbanceModel):
     )
 
 
-# the built-in `expr`, installed entry points of "mjsync.disturbances", or package.module:Class
 def _has_d(cls: type) -> str | None:
     return None if cls.d is not DisturbanceModel.d else f"{cls.__qualname__} does not define d(t)"
 
 
+# the built-in `expr`, installed entry points of "mjsync.disturbances", or package.module:Class
 DISTURBANCES = Registry(
     "disturbance model", "mjsync.disturbances", DisturbanceModel, lambda: {"expr": Expr},
     required=("name",), check=_has_d,

@@ -44,9 +44,12 @@ def reach(loaded: Loaded) -> list[set[int]]:
     return out
 
 
-def controls(loaded: Loaded, perturb: int | None, seed: int = 11) -> np.ndarray:
-    """u (N, m) of lane 0 after the shift of agent `perturb` (None: no shift) was held for as
-    many control steps as the longest history holds, and 20 more."""
+def controls(
+    loaded: Loaded, perturb: int | None, seed: int = 11, leader_shift: float = 0.0
+) -> np.ndarray:
+    """u (N, m) of lane 0 after the shift of agent `perturb` (None: no shift) and of the
+    leaders' q_L by `leader_shift`, from step 2 on, was held for as many control steps as the
+    longest history holds, and 20 more (a lossy link delivers at least once in them)."""
     runner = Runner(loaded, trace=False)
     d = runner.datas[0]
     rng = np.random.default_rng(seed)
@@ -55,10 +58,14 @@ def controls(loaded: Loaded, perturb: int | None, seed: int = 11) -> np.ndarray:
     steps = 23 + max(runner._net.hist.shape[2], runner._net.lhist.shape[2])
     U = np.zeros(0)
     for k in range(steps):
-        if perturb is not None and k == 2:
-            d.qpos[runner.qadr[perturb]] += SHIFT_Q
-            d.qvel[runner.dadr[perturb]] += SHIFT_QD
-        U = runner.control_step(k * runner.dt_control)[0]
+        t = k * runner.dt_control
+        row = runner.leader_rows(np.array([t]))[0]
+        if k >= 2:
+            if perturb is not None and k == 2:
+                d.qpos[runner.qadr[perturb]] += SHIFT_Q
+                d.qvel[runner.dadr[perturb]] += SHIFT_QD
+            row[:, : runner.m] += leader_shift
+        U = runner.control_step(t, leaders=row)[0]
     return U
 
 

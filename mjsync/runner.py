@@ -485,8 +485,6 @@ class Runner:
         N, m, loc = self.N, self.m, self.loaded.localization
         if not loc and self._noise is None:
             return np.zeros((0, N, 2 * m))
-        if self._noise is not None and not loc:
-            return np.ascontiguousarray(self._noise[ks])
         t = ks * self.dt_control
         out = np.zeros((len(t), N, 2 * m)) if self._noise is None else self._noise[ks]
         for i, name in enumerate(self.loaded.followers):

@@ -66,16 +66,6 @@ FORMATION_METRICS = (
     "max_force_norm", "max_moment", "max_moment_norm",
 )  # fmt: skip
 VECTOR_METRICS = ("max_abs_u",)  # one value per coordinate
-
-
-def is_vector(base: str) -> bool:
-    """Whether the metric `base` (a built-in's name, or a user's) is one value per
-    coordinate."""
-    if base in VECTOR_METRICS:
-        return True
-    return METRIC_PLUGINS.is_plugin(base) and bool(METRIC_PLUGINS.get(base).vector)
-
-
 # computed only when `metrics:` names them (as themselves or as an instance's metric)
 ON_REQUEST_METRICS = ("error_norm_rms",)
 # metrics of which a scenario may declare named instances (own window, own followers)
@@ -83,6 +73,17 @@ INSTANCE_METRICS = METRIC_NAMES + ON_REQUEST_METRICS
 
 
 CONTAINMENT_METRICS = ("hull_distance", "equilibrium_distance")  # of a containment law
+BUILTIN_METRICS = frozenset(
+    METRIC_NAMES + FORMATION_METRICS + ON_REQUEST_METRICS + CONTAINMENT_METRICS
+)
+
+
+def is_vector(base: str) -> bool:
+    """Whether the metric `base` (a built-in's name, or a user's) is one value per
+    coordinate (a built-in's name never asks the installed entry points)."""
+    if base in BUILTIN_METRICS:
+        return base in VECTOR_METRICS
+    return METRIC_PLUGINS.is_plugin(base) and bool(METRIC_PLUGINS.get(base).vector)
 
 
 def metric_names(plant: Plant, controller: str | None = None) -> tuple[str, ...]:

@@ -21,6 +21,7 @@ import yaml
 from mjsync.channels import CHANNELS
 from mjsync.controllers import CONTROLLERS
 from mjsync.graph import Graph
+from mjsync.locality import controls
 from mjsync.paths import scenarios_dir
 from mjsync.runner import Runner
 from mjsync.scenario import load
@@ -154,31 +155,6 @@ def ring_scenario(tmp_path, law: str, channel: str):
     p = tmp_path / f"{law}_{channel}.yaml"
     p.write_text(yaml.safe_dump(raw, sort_keys=False))
     return load(p)
-
-
-def controls(loaded, perturb: int | None, leader_shift: float = 0.0) -> np.ndarray:
-    """u (N, m) after a perturbation held long enough to cross any link's delay, from a random
-    state (fixed: no physics): agent `perturb`'s state and the leader shifted from step 2 on,
-    then as many steps as the longest history holds and 20 more."""
-    runner = Runner(loaded)
-    d = runner.datas[0]
-    rng = np.random.default_rng(11)
-    d.qpos[:] = rng.uniform(-1, 1, d.qpos.shape)
-    d.qvel[:] = rng.uniform(-1, 1, d.qvel.shape)
-    # 20 steps more: a lossy link delivers at least once after the perturbation (its chain's
-    # longest bad spell in this test is far shorter)
-    steps = 23 + max(runner._net.hist.shape[2], runner._net.lhist.shape[2])
-    U = np.zeros(0)
-    for k in range(steps):
-        t = k * runner.dt_control
-        row = runner.leader_rows(np.array([t]))[0]
-        if k >= 2:
-            if perturb is not None and k == 2:
-                d.qpos[runner.qadr[perturb]] += 0.3
-                d.qvel[runner.dadr[perturb]] -= 0.2
-            row[:, : runner.m] += leader_shift
-        U = runner.control_step(t, leaders=row)[0]
-    return U
 
 
 def ring_distance(i: int, j: int) -> int:

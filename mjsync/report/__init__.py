@@ -96,6 +96,11 @@ class Built:
     lines: list[str] = field(default_factory=list)
     claims: list[Claim] = field(default_factory=list)
 
+    @property
+    def held(self) -> int:
+        """How many of its claims hold."""
+        return sum(c.holds for c in self.claims)
+
 
 @dataclass(frozen=True)
 class Chapter:

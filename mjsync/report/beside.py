@@ -47,9 +47,7 @@ class Section:
 def same_experiment(ref: Loaded, user: Loaded) -> None:
     """ScenarioError at the first section of `user` that differs from `ref`'s."""
     for key in EXPERIMENT:
-        a, b = getattr(ref.spec, key), getattr(user.spec, key)
-        dump = (lambda x: x.model_dump(mode="json")) if hasattr(a, "model_dump") else _dumped
-        if dump(a) != dump(b):
+        if _dumped(getattr(ref.spec, key)) != _dumped(getattr(user.spec, key)):
             raise ScenarioError(
                 user.file, key, f"differs from the Chapter 2 experiment ({shown(ref.file)}): "
                 "a law is compared on the same plant, network, disturbances and time"

@@ -29,16 +29,15 @@ def build(out: Path, sweeps: Path, extra: Sequence[Path] = (),
         built[c.name] = c.build(out, sweeps, extra if c.compares_users else ())
         seconds[c.name] = time.perf_counter() - t0
         b = built[c.name]
-        held = sum(x.holds for x in b.claims)
-        say(f"[{k}/{n}] {c.name}: done in {seconds[c.name]:.0f} s, {held} of {len(b.claims)} "
+        say(f"[{k}/{n}] {c.name}: done in {seconds[c.name]:.0f} s, {b.held} of {len(b.claims)} "
             "claims hold")  # fmt: skip
     md = out / "index.md"
     md.write_text(render(out, chapters, built, seconds, this_commit()))
     claims = [x for b in built.values() for x in b.claims]
-    held = sum(x.holds for x in claims)
+    held = sum(b.held for b in built.values())
     lines = [f"index: {held} of {len(claims)} of the seed's claims hold in this run"]
     for name, b in built.items():
-        lines.append(f"  {name:<6} {sum(x.holds for x in b.claims):>3} of {len(b.claims):>3}")
+        lines.append(f"  {name:<6} {b.held:>3} of {len(b.claims):>3}")
     lines.append(f"  wrote {md} (and each chapter's report)")
     files = [md, *(f for b in built.values() for f in b.files)]
     return Built(files, lines, claims)
@@ -51,7 +50,7 @@ def _cell(text: str) -> str:
 def render(out: Path, chapters: Mapping[str, Chapter], built: Mapping[str, Built],
            seconds: Mapping[str, float], commit: tuple[str | None, bool]) -> str:  # fmt: skip
     claims = [x for b in built.values() for x in b.claims]
-    held = sum(x.holds for x in claims)
+    held = sum(b.held for b in built.values())
     lines = [
         "# mjsync: the seed's claims, reproduced",
         "",
@@ -71,7 +70,7 @@ def render(out: Path, chapters: Mapping[str, Chapter], built: Mapping[str, Built
     ]
     for name, b in built.items():
         lines.append(f"| [{name}]({name}.md) | {len(b.claims)} | "
-                     f"{sum(x.holds for x in b.claims)} | {seconds[name]:.0f} |")  # fmt: skip
+                     f"{b.held} | {seconds[name]:.0f} |")  # fmt: skip
     for name, b in built.items():
         lines += ["", f"## {chapters[name].title}", "", f"Report: [{name}.md]({name}.md)", ""]
         rows = [[_cell(x.where), _cell(x.claim), _cell(x.seed), _cell(x.ours),
